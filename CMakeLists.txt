@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(kousen VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(KOUSEN_WERROR "Treat warnings as errors" OFF)
+option(KOUSEN_BUILD_TESTS "Build the test suite" ON)
+option(KOUSEN_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(KOUSEN_WERROR)
+  add_compile_options(-Werror)
+endif()
+# The build runs where it is used, so tune for this machine.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")
+
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(KOUSEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KOUSEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

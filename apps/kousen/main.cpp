@@ -1,0 +1,39 @@
+// The kousen command line: `kousen render SCENE ...`.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "render_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Kousen: a CPU ray tracer. See docs/scene-format.md for the scene format."};
+  app.set_version_flag("--version", std::string("kousen ") + KOUSEN_VERSION);
+  app.require_subcommand(1);
+
+  kousen::RenderOptions o;
+  CLI::App* render = app.add_subcommand("render", "Render a JSON scene to an image");
+  render->add_option("scene", o.scene, "Scene file (JSON)")->required();
+  render->add_option("-o,--output", o.output,
+                     "Output image: .png (8-bit sRGB), .exr or .pfm (linear float); "
+                     "default <scene name>.png");
+  render->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20));
+  render->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 1 << 15));
+  render->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 1 << 15));
+  render->add_option("--threads", o.threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 4096));
+  render->add_option("--seed", o.seed, "Seed of the sample pattern");
+  render->add_option("--max-depth", o.maxDepth, "Maximum depth of the ray tree")
+      ->check(CLI::Range(0, 1000));
+  render->add_option("--aov", o.aov, "Write an AOV instead of colour")
+      ->check(CLI::IsMember({"hitmask", "depth", "normal", "uv", "albedo"}));
+  render->add_option("--stats", o.statsFile, "Write render statistics as JSON to this file");
+  render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    return status == 0 ? 0 : 2;
+  }
+  return kousen::runRender(o);
+}

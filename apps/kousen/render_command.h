@@ -1,0 +1,22 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace kousen {
+
+struct RenderOptions {
+  std::string scene;
+  std::string output;  // empty: <scene name>.png in the current folder
+  std::optional<int> spp, width, height, maxDepth;
+  std::optional<uint64_t> seed;
+  int threads = 0;
+  std::string aov;  // empty: colour
+  std::string statsFile;
+  bool quiet = false;
+};
+
+// Loads, renders and writes; returns the exit status (0, 1, or 2 for bad input).
+int runRender(const RenderOptions& options);
+
+}  // namespace kousen

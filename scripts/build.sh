@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configures and builds Kousen (Release, Ninja) into build/ (or $KOUSEN_BUILD_DIR).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir=${KOUSEN_BUILD_DIR:-build}
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$build_dir" --parallel "$(nproc)"

@@ -1,0 +1,23 @@
+add_library(kousen_core
+  kousen/math/transform.cpp
+  kousen/geometry/sphere.cpp
+  kousen/geometry/triangle.cpp
+  kousen/geometry/plane.cpp
+  kousen/accel/linear.cpp
+  kousen/camera/camera.cpp
+  kousen/light/light.cpp
+  kousen/scene/scene.cpp
+  kousen/scene/json_node.cpp
+  kousen/scene/obj_reader.cpp
+  kousen/scene/scene_loader.cpp
+  kousen/render/whitted.cpp
+  kousen/render/aov.cpp
+  kousen/render/pixel_sampler.cpp
+  kousen/render/renderer.cpp
+  kousen/image/image_io.cpp
+  kousen/util/atomic_file.cpp
+)
+target_include_directories(kousen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kousen_core
+  PUBLIC nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE TBB::tbb tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG)

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <vector>
+
+#include "kousen/accel/aggregate.h"
+
+namespace kousen {
+
+// Every ray against every primitive: the lecture's procedure, O(N) per ray. It is also the
+// reference that faster aggregates are tested against.
+class LinearAggregate final : public Aggregate {
+ public:
+  explicit LinearAggregate(std::vector<Primitive> primitives)
+      : primitives_(std::move(primitives)) {}
+
+  std::optional<Hit> intersect(const Ray& ray) const override;
+  bool occluded(const Ray& ray) const override;
+
+ private:
+  std::vector<Primitive> primitives_;
+};
+
+}  // namespace kousen

@@ -1,0 +1,39 @@
+#pragma once
+// A shape answers the lecture's three questions: does a ray hit it, where, and what is the
+// normal there. The first two are `intersect` (cheap, called for every candidate); the third is
+// `surface` (called once, for the nearest hit only).
+
+#include <optional>
+
+#include "kousen/geometry/bounds.h"
+#include "kousen/geometry/ray.h"
+
+namespace kousen {
+
+// The minimum a closest-hit search keeps per candidate: the ray parameter and two
+// shape-specific coordinates (barycentric u, v for triangles).
+struct ShapeHit {
+  float t;
+  float u = 0, v = 0;
+};
+
+// Everything shading needs about the visible point.
+struct SurfaceInteraction {
+  Vec3 p;       // hit point
+  Vec3 pError;  // per-axis bound on the absolute error of p (see geometry/spawn.h)
+  Vec3 ng;      // unit geometric normal, outward for closed shapes
+  Vec3 ns;      // unit shading normal, in ng's hemisphere
+  Vec2 uv;
+};
+
+class Shape {
+ public:
+  virtual ~Shape() = default;
+  // The nearest hit with 0 < t < ray.tMax, if any.
+  virtual std::optional<ShapeHit> intersect(const Ray& ray) const = 0;
+  virtual SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const = 0;
+  // Infinite for unbounded shapes (planes).
+  virtual Bounds3 bounds() const = 0;
+};
+
+}  // namespace kousen

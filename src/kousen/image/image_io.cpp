@@ -1,0 +1,202 @@
+#include "kousen/image/image_io.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <png.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fmt/format.h>
+#include <fstream>
+#include <memory>
+
+#include "kousen/scene/error.h"
+#include "kousen/util/atomic_file.h"
+
+namespace kousen {
+
+namespace {
+
+using FilePtr = std::unique_ptr<FILE, int (*)(FILE*)>;
+
+FilePtr openFile(const std::filesystem::path& path, const char* mode) {
+  FilePtr f(std::fopen(path.c_str(), mode), &std::fclose);
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  return f;
+}
+
+float clamp01(float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); }
+
+void writePng(const Image& image, const std::filesystem::path& path, Encoding encoding) {
+  std::vector<uint8_t> rgb(size_t(image.width) * image.height * 3);
+  for (size_t i = 0; i < image.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      const float v = image.pixels[i][c];
+      rgb[3 * i + c] = encoding == Encoding::kColour ? encodeSrgb8(v)
+                                                     : uint8_t(std::lround(clamp01(v) * 255.0f));
+    }
+  FilePtr f = openFile(path, "wb");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) throw std::runtime_error("libpng: out of memory");
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error(fmt::format("{}: PNG write failed", path.string()));
+  }
+  png_init_io(png, f.get());
+  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (encoding == Encoding::kColour) png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y) png_write_row(png, &rgb[size_t(y) * image.width * 3]);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  if (std::fflush(f.get()) != 0)
+    throw std::runtime_error(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
+}
+
+Image readPng(const std::filesystem::path& path) {
+  FilePtr f = openFile(path, "rb");
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) throw std::runtime_error("libpng: out of memory");
+  Image image;
+  std::vector<uint8_t> row;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw std::runtime_error(fmt::format("{}: not a readable PNG", path.string()));
+  }
+  png_init_io(png, f.get());
+  png_read_info(png, info);
+  png_set_expand(png);
+  png_set_strip_16(png);
+  png_set_strip_alpha(png);
+  png_set_gray_to_rgb(png);
+  png_read_update_info(png, info);
+  image = Image(int(png_get_image_width(png, info)), int(png_get_image_height(png, info)));
+  row.resize(png_get_rowbytes(png, info));
+  for (int y = 0; y < image.height; ++y) {
+    png_read_row(png, row.data(), nullptr);
+    for (int x = 0; x < image.width; ++x)
+      image.at(x, y) = {decodeSrgb8(row[3 * x]), decodeSrgb8(row[3 * x + 1]), decodeSrgb8(row[3 * x + 2])};
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return image;
+}
+
+void writeExr(const Image& image, const std::filesystem::path& path) {
+  Imf::Header header(image.width, image.height);
+  for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+  Imf::OutputFile file(path.c_str(), header);
+  Imf::FrameBuffer fb;
+  char* base = const_cast<char*>(reinterpret_cast<const char*>(image.pixels.data()));
+  const size_t xStride = sizeof(Rgb), yStride = sizeof(Rgb) * image.width;
+  fb.insert("R", Imf::Slice(Imf::FLOAT, base, xStride, yStride));
+  fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xStride, yStride));
+  fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xStride, yStride));
+  file.setFrameBuffer(fb);
+  file.writePixels(image.height);
+}
+
+Image readExr(const std::filesystem::path& path) {
+  Imf::InputFile file(path.c_str());
+  const Imath::Box2i dw = file.header().dataWindow();
+  Image image(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
+  char* base = reinterpret_cast<char*>(image.pixels.data()) -
+               (size_t(dw.min.x) + size_t(dw.min.y) * image.width) * sizeof(Rgb);
+  const size_t xStride = sizeof(Rgb), yStride = sizeof(Rgb) * image.width;
+  Imf::FrameBuffer fb;
+  fb.insert("R", Imf::Slice(Imf::FLOAT, base, xStride, yStride));
+  fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xStride, yStride));
+  fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xStride, yStride));
+  file.setFrameBuffer(fb);
+  file.readPixels(dw.min.y, dw.max.y);
+  return image;
+}
+
+// Portable float map: a text header, then little-endian float rows from the bottom up.
+void writePfm(const Image& image, const std::filesystem::path& path) {
+  FilePtr f = openFile(path, "wb");
+  std::fprintf(f.get(), "PF\n%d %d\n-1.0\n", image.width, image.height);
+  for (int y = image.height - 1; y >= 0; --y)
+    if (std::fwrite(&image.at(0, y), sizeof(Rgb), image.width, f.get()) != size_t(image.width))
+      throw std::runtime_error(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
+  if (std::fflush(f.get()) != 0)
+    throw std::runtime_error(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
+}
+
+Image readPfm(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string magic;
+  int w = 0, h = 0;
+  double scale = 0;
+  in >> magic >> w >> h >> scale;
+  in.get();  // the single whitespace byte before the raster
+  if (!in || magic != "PF" || w <= 0 || h <= 0 || scale >= 0 || w > (1 << 16) || h > (1 << 16))
+    throw std::runtime_error(fmt::format("{}: not a little-endian colour PFM", path.string()));
+  Image image(w, h);
+  for (int y = h - 1; y >= 0; --y)
+    in.read(reinterpret_cast<char*>(&image.at(0, y)), std::streamsize(sizeof(Rgb) * w));
+  if (!in) throw std::runtime_error(fmt::format("{}: truncated PFM", path.string()));
+  return image;
+}
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+uint8_t encodeSrgb8(float linear) {
+  const float v = clamp01(linear);
+  const float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+  return uint8_t(std::lround(s * 255.0f));
+}
+
+float decodeSrgb8(uint8_t value) {
+  const float s = value / 255.0f;
+  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
+
+ImageFormat imageFormatFor(const std::filesystem::path& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".png") return ImageFormat::kPng;
+  if (ext == ".exr") return ImageFormat::kExr;
+  if (ext == ".pfm") return ImageFormat::kPfm;
+  throw InputError(fmt::format("{}: unknown image format '{}'; use .png, .exr or .pfm",
+                               path.string(), ext));
+}
+
+void writeImage(const Image& image, const std::filesystem::path& path, Encoding encoding) {
+  const ImageFormat format = imageFormatFor(path);
+  try {
+    replaceAtomically(path, [&](const std::filesystem::path& tmp) {
+      switch (format) {
+        case ImageFormat::kPng: writePng(image, tmp, encoding); break;
+        case ImageFormat::kExr: writeExr(image, tmp); break;
+        case ImageFormat::kPfm: writePfm(image, tmp); break;
+      }
+    });
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}: cannot write image: {}", path.string(), e.what()));
+  }
+}
+
+Image readImage(const std::filesystem::path& path) {
+  switch (imageFormatFor(path)) {
+    case ImageFormat::kPng: return readPng(path);
+    case ImageFormat::kExr: return readExr(path);
+    case ImageFormat::kPfm: return readPfm(path);
+  }
+  throw std::logic_error("unreachable");
+}
+
+}  // namespace kousen

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <filesystem>
+
+#include "kousen/image/image.h"
+
+namespace kousen {
+
+// How float values become 8-bit PNG values: colours through the sRGB curve, data (normals, uv,
+// depth) linearly. Either way clamped to [0, 1] first, NaN as 0, rounded to nearest.
+enum class Encoding { kColour, kData };
+
+enum class ImageFormat { kPng, kExr, kPfm };
+
+// From the file's extension (.png, .exr, .pfm; any case). Throws InputError for others.
+ImageFormat imageFormatFor(const std::filesystem::path& path);
+
+// Writes atomically: into a temporary file beside `path`, then renamed over it, so a failed
+// write never leaves a truncated image where a good one was. Throws std::runtime_error.
+void writeImage(const Image& image, const std::filesystem::path& path,
+                Encoding encoding = Encoding::kColour);
+
+// Reads PNG (decoded from sRGB to linear), EXR and PFM. Throws std::runtime_error.
+Image readImage(const std::filesystem::path& path);
+
+uint8_t encodeSrgb8(float linear);
+float decodeSrgb8(uint8_t value);
+
+}  // namespace kousen

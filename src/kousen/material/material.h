@@ -1,0 +1,26 @@
+#pragma once
+
+#include <string>
+
+#include "kousen/math/vec.h"
+
+namespace kousen {
+
+// The Whitted/Phong material of the lecture. Every coefficient is an RGB weight.
+struct Material {
+  std::string name;
+  Rgb ambient{0.0f};       // k_a, reflectance of the global ambient light (defaults to diffuse)
+  Rgb diffuse{0.8f};       // k_d, Lambertian
+  Rgb specular{0.0f};      // k_s, Phong highlight
+  float shininess = 32;    // Phong exponent n
+  Rgb reflect{0.0f};       // k_r, mirror reflection
+  Rgb transmit{0.0f};      // k_t, refraction (bent by ior)
+  Rgb transparency{0.0f};  // τ, see-through without bending (the lecture's "extension of the ray")
+  float ior = 1;           // refractive index of the inside; the outside is vacuum (1)
+
+  // How much light a shadow ray keeps when it passes through this surface.
+  Rgb shadowFilter() const { return min(transparency + transmit, Rgb{1.0f}); }
+  bool isOpaqueToShadows() const { return maxComponent(shadowFilter()) <= 0; }
+};
+
+}  // namespace kousen

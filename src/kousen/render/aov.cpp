@@ -1,0 +1,35 @@
+#include "kousen/render/aov.h"
+
+#include "kousen/material/material.h"
+
+namespace kousen {
+
+std::optional<Aov> parseAov(const std::string& name) {
+  if (name == "hitmask") return Aov::kHitmask;
+  if (name == "depth") return Aov::kDepth;
+  if (name == "normal") return Aov::kNormal;
+  if (name == "uv") return Aov::kUv;
+  if (name == "albedo") return Aov::kAlbedo;
+  return std::nullopt;
+}
+
+bool aovIsData(Aov aov) { return aov != Aov::kAlbedo && aov != Aov::kHitmask; }
+
+Rgb AovIntegrator::li(const Ray& ray, RayCounts& counts) const {
+  ++counts.camera;
+  const auto hit = scene_.aggregate->intersect(ray);
+  if (!hit) return Rgb{0.0f};
+  switch (aov_) {
+    case Aov::kHitmask: return {1, 0, 0};
+    case Aov::kDepth: return Rgb{hit->shapeHit.t * length(ray.d)};
+    case Aov::kAlbedo: return hit->primitive->material->diffuse;
+    case Aov::kNormal: return hit->surface(ray).ns;
+    case Aov::kUv: {
+      const Vec2 uv = hit->surface(ray).uv;
+      return {uv.x, uv.y, 0};
+    }
+  }
+  return Rgb{0.0f};
+}
+
+}  // namespace kousen

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "kousen/render/integrator.h"
+#include "kousen/scene/scene.h"
+
+namespace kousen {
+
+// Arbitrary output variables: what the camera ray sees, other than colour.
+enum class Aov { kHitmask, kDepth, kNormal, kUv, kAlbedo };
+
+std::optional<Aov> parseAov(const std::string& name);
+// Whether the values are data (written to 8-bit images without the sRGB curve) or colours.
+bool aovIsData(Aov aov);
+
+class AovIntegrator final : public Integrator {
+ public:
+  AovIntegrator(const Scene& scene, Aov aov) : scene_(scene), aov_(aov) {}
+  // hitmask: (1,0,0) where the ray hits, else 0 (the lecture's first picture); depth: distance
+  // from the eye (in every channel); normal: the unit shading normal; uv: (u, v, 0); albedo:
+  // the diffuse colour. Misses give 0.
+  Rgb li(const Ray& cameraRay, RayCounts& counts) const override;
+
+ private:
+  const Scene& scene_;
+  Aov aov_;
+};
+
+}  // namespace kousen

@@ -1,0 +1,95 @@
+#include "kousen/render/whitted.h"
+
+#include <cmath>
+
+#include "kousen/geometry/spawn.h"
+#include "kousen/render/optics.h"
+
+namespace kousen {
+
+namespace {
+// A shadow ray crosses at most this many see-through surfaces before it is taken as blocked.
+constexpr int kMaxShadowCrossings = 64;
+}  // namespace
+
+Rgb WhittedIntegrator::li(const Ray& cameraRay, RayCounts& counts) const {
+  ++counts.camera;
+  return trace(cameraRay, 0, Rgb{1.0f}, counts);
+}
+
+Rgb WhittedIntegrator::transmittance(Ray ray, const Vec3* lightPosition, RayCounts& counts) const {
+  if (!scene_.hasShadowFilters) {
+    ++counts.shadow;
+    return Rgb{scene_.aggregate->occluded(ray) ? 0.0f : 1.0f};
+  }
+  // Walk the segment surface by surface, multiplying the filters of what it passes through.
+  Rgb t{1.0f};
+  for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
+    ++counts.shadow;
+    const auto hit = scene_.aggregate->intersect(ray);
+    if (!hit) return t;
+    t *= hit->primitive->material->shadowFilter();
+    if (maxComponent(t) <= 0) return Rgb{0.0f};
+    const SurfaceInteraction si = hit->surface(ray);
+    ray = lightPosition ? spawnRayTo(si, *lightPosition) : spawnRay(si, ray.d);
+  }
+  return Rgb{0.0f};
+}
+
+Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material& m, const Vec3& n,
+                                    const Vec3& toEye, RayCounts& counts) const {
+  // Ambient + Σ over lights of visibility · I · (k_d (N·L) + k_s (R·V)^n), Phong's R = reflect(−L).
+  Rgb diffuse{0.0f}, specular{0.0f};
+  const Vec3 ng = faceForward(si.ng, toEye);
+  for (const auto& light : scene_.lights) {
+    const LightSample ls = light->sample(si.p);
+    const float cosine = dot(n, ls.wi);
+    if (cosine <= 0 || dot(ng, ls.wi) <= 0) continue;  // the light is behind the surface
+    const Ray shadowRay = ls.atInfinity ? spawnRay(si, ls.wi) : spawnRayTo(si, ls.position);
+    const Rgb visible = transmittance(shadowRay, ls.atInfinity ? nullptr : &ls.position, counts);
+    if (maxComponent(visible) <= 0) continue;
+    const Rgb incident = ls.intensity * visible;
+    diffuse += m.diffuse * incident * cosine;
+    const float rv = dot(reflect(-ls.wi, n), toEye);
+    if (rv > 0 && maxComponent(m.specular) > 0)
+      specular += m.specular * incident * std::pow(rv, m.shininess);
+  }
+  // See-through surfaces show their own body colour only in the part that is not see-through.
+  return (Rgb{1.0f} - m.transparency) * (m.ambient * scene_.ambient + diffuse) + specular;
+}
+
+Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight,
+                             RayCounts& counts) const {
+  const auto hit = scene_.aggregate->intersect(ray);
+  if (!hit) return scene_.background;
+  const SurfaceInteraction si = hit->surface(ray);
+  const Material& m = *hit->primitive->material;
+  const Vec3 d = normalize(ray.d);
+  const Vec3 toEye = -d;
+  const Vec3 n = faceForward(si.ns, toEye);  // shade the side the ray sees
+
+  Rgb colour = localShading(si, m, n, toEye, counts);
+  if (depth >= scene_.settings.maxDepth) return colour;
+
+  const float cutoff = scene_.settings.minWeight;
+  auto branch = [&](const Rgb& k, const Vec3& dir, uint64_t& counter) {
+    const Rgb w = weight * k;
+    if (maxComponent(w) < cutoff || maxComponent(w) <= 0) return;
+    ++counter;
+    colour += k * trace(spawnRay(si, dir), depth + 1, w, counts);
+  };
+  branch(m.reflect, reflect(d, n), counts.reflection);
+  branch(m.transparency, d, counts.transparency);  // the view ray's extension, unbent
+  if (maxComponent(m.transmit) > 0) {
+    // Which medium the ray is in follows from the geometric normal's side.
+    const bool entering = dot(d, si.ng) < 0;
+    const float r = entering ? 1 / m.ior : m.ior;
+    if (auto d2 = refract(d, n, r))
+      branch(m.transmit, normalize(*d2), counts.refraction);
+    else
+      branch(m.transmit, reflect(d, n), counts.reflection);  // total internal reflection
+  }
+  return colour;
+}
+
+}  // namespace kousen

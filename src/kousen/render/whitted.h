@@ -1,0 +1,31 @@
+#pragma once
+
+#include "kousen/render/integrator.h"
+#include "kousen/scene/scene.h"
+
+namespace kousen {
+
+struct SurfaceInteraction;
+
+// Whitted-style recursive ray tracing as in the lecture: Phong local shading with shadow rays,
+// then mirror reflection, see-through transparency and refraction, each a branch of the ray
+// tree. A branch is cut at max depth or when its weight (the product of the coefficients on
+// the way to it) drops below the scene's min_weight. Formulas: docs/scene-format.md.
+class WhittedIntegrator final : public Integrator {
+ public:
+  explicit WhittedIntegrator(const Scene& scene) : scene_(scene) {}
+  Rgb li(const Ray& cameraRay, RayCounts& counts) const override;
+
+  // What fraction of a light's intensity reaches `si` along `shadowRay` (1 unblocked, 0 by an
+  // opaque occluder, filtered by see-through and refracting occluders in between).
+  Rgb transmittance(Ray shadowRay, const Vec3* lightPosition, RayCounts& counts) const;
+
+ private:
+  Rgb trace(const Ray& ray, int depth, const Rgb& weight, RayCounts& counts) const;
+  Rgb localShading(const SurfaceInteraction& si, const Material& m, const Vec3& n,
+                   const Vec3& toEye, RayCounts& counts) const;
+
+  const Scene& scene_;
+};
+
+}  // namespace kousen

@@ -1,0 +1,58 @@
+#pragma once
+// A JSON value that knows where it is (file and JSON path such as `objects[3].radius`), so that
+// every check can fail with a message naming the culprit.
+
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "kousen/math/vec.h"
+
+namespace kousen {
+
+class JsonNode {
+ public:
+  JsonNode(const nlohmann::json& value, std::string path, const std::string& file)
+      : value_(&value), path_(std::move(path)), file_(&file) {}
+
+  [[noreturn]] void fail(const std::string& what) const;
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return *file_; }
+  const nlohmann::json& json() const { return *value_; }
+
+  // Objects. Every object reader lists the keys it understands; anything else is a typo.
+  void expectObject() const;
+  void allowKeys(std::initializer_list<std::string_view> keys) const;
+  bool has(std::string_view key) const;
+  JsonNode operator[](std::string_view key) const;  // required key
+  std::optional<JsonNode> find(std::string_view key) const;
+
+  // Arrays.
+  void expectArray() const;
+  size_t size() const;
+  JsonNode operator[](size_t index) const;
+
+  // Scalars, each checked for type and finiteness.
+  float number() const;
+  float numberInRange(float lo, float hi, bool loOpen = false) const;
+  int integer(int lo, int hi) const;
+  uint64_t unsignedInteger() const;
+  bool boolean() const;
+  std::string string() const;
+  Vec3 vec3() const;
+  Vec3 nonZeroVec3() const;
+  Rgb colour() const;  // three finite, non-negative numbers
+  Vec2 vec2() const;
+
+ private:
+  std::string typeName() const;
+  std::string childPath(std::string_view key) const;
+
+  const nlohmann::json* value_;
+  std::string path_;
+  const std::string* file_;
+};
+
+}  // namespace kousen

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kousen/accel/aggregate.h"
+#include "kousen/camera/camera.h"
+#include "kousen/light/light.h"
+#include "kousen/material/material.h"
+
+namespace kousen {
+
+// The camera as the scene file states it; the Camera proper needs the final image size.
+struct CameraSpec {
+  Vec3 eye{0, 0, 0}, view{0, 0, -1}, up{0, 1, 0};
+  std::optional<float> fovDegrees;      // vertical field of view
+  std::optional<ScreenWindow> screen;  // the lecture's explicit window (wins over fov)
+
+  Camera make(int width, int height) const;
+};
+
+enum class IntegratorKind { kWhitted };
+
+struct RenderSettings {
+  int width = 640, height = 480, spp = 1;
+  int maxDepth = 8;
+  float minWeight = 1e-3f;  // ray-tree branches weighing less are not traced
+  IntegratorKind integrator = IntegratorKind::kWhitted;
+  uint64_t seed = 0;
+};
+
+struct Scene {
+  CameraSpec camera;
+  RenderSettings settings;
+  Rgb background{0.0f};
+  Rgb ambient{0.0f};
+  std::vector<std::unique_ptr<Material>> materials;
+  std::vector<std::unique_ptr<Light>> lights;
+  std::vector<std::unique_ptr<Shape>> shapes;
+  std::unique_ptr<Aggregate> aggregate;
+  size_t primitiveCount = 0;
+  // Whether some material lets shadow rays through (they then need the closest-hit walk).
+  bool hasShadowFilters = false;
+};
+
+}  // namespace kousen

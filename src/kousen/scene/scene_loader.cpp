@@ -1,0 +1,352 @@
+#include "kousen/scene/scene_loader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "kousen/accel/linear.h"
+#include "kousen/geometry/plane.h"
+#include "kousen/geometry/sphere.h"
+#include "kousen/geometry/triangle.h"
+#include "kousen/scene/error.h"
+#include "kousen/scene/json_node.h"
+#include "kousen/scene/obj_reader.h"
+
+namespace kousen {
+
+namespace {
+
+constexpr int kMaxImageSide = 1 << 15;
+constexpr int kMaxSpp = 1 << 20;
+constexpr int kMaxDepth = 1000;
+
+class Loader {
+ public:
+  Loader(Scene& scene, std::filesystem::path baseDir, std::vector<std::string>* warnings)
+      : scene_(scene), baseDir_(std::move(baseDir)), warnings_(warnings) {}
+
+  void load(const JsonNode& root) {
+    root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights",
+                    "objects"});
+    readCamera(root["camera"]);
+    if (auto n = root.find("image")) readImage(*n);
+    if (auto n = root.find("render")) readRender(*n);
+    if (auto n = root.find("background")) scene_.background = n->colour();
+    if (auto n = root.find("ambient")) scene_.ambient = n->colour();
+    if (auto n = root.find("materials")) readMaterials(*n);
+    if (auto n = root.find("lights"))
+      for (size_t i = 0; i < n->size(); ++i) readLight((*n)[i]);
+    const JsonNode objects = root["objects"];
+    for (size_t i = 0; i < objects.size(); ++i) readObject(objects[i]);
+    for (const auto& m : scene_.materials) scene_.hasShadowFilters |= !m->isOpaqueToShadows();
+    scene_.primitiveCount = primitives_.size();
+    scene_.aggregate = std::make_unique<LinearAggregate>(std::move(primitives_));
+  }
+
+ private:
+  void readCamera(const JsonNode& n) {
+    n.allowKeys({"eye", "look_at", "view", "up", "fov", "screen"});
+    CameraSpec& c = scene_.camera;
+    c.eye = n["eye"].vec3();
+    if (n.has("look_at") == n.has("view"))
+      n.fail("give exactly one of 'look_at' (a point) and 'view' (the view vector V)");
+    if (auto v = n.find("view")) {
+      c.view = v->nonZeroVec3();
+    } else {
+      const JsonNode at = n["look_at"];
+      c.view = at.vec3() - c.eye;
+      if (!(dot(c.view, c.view) > 0)) at.fail("look_at equals eye: the view direction is undefined");
+    }
+    if (auto u = n.find("up")) {
+      c.up = u->nonZeroVec3();
+      const float s = length(cross(normalize(c.up), normalize(c.view)));
+      if (!(s > 1e-6f)) u->fail("up is parallel to the view direction");
+    } else if (!(length(cross(normalize(c.up), normalize(c.view))) > 1e-6f)) {
+      n.fail("the view direction is vertical: give an 'up' vector not parallel to it");
+    }
+    if (n.has("fov") && n.has("screen")) n.fail("give at most one of 'fov' and 'screen'");
+    if (auto f = n.find("fov")) c.fovDegrees = f->numberInRange(0, 179.9f, true);
+    if (auto s = n.find("screen")) {
+      s->allowKeys({"left", "right", "bottom", "top", "distance"});
+      ScreenWindow w{(*s)["left"].number(), (*s)["right"].number(), (*s)["bottom"].number(),
+                     (*s)["top"].number(), (*s)["distance"].numberInRange(0, 1e30f, true)};
+      if (!(w.right > w.left)) (*s)["right"].fail("right must be greater than left");
+      if (!(w.top > w.bottom)) (*s)["top"].fail("top must be greater than bottom");
+      c.screen = w;
+    }
+  }
+
+  void readImage(const JsonNode& n) {
+    n.allowKeys({"width", "height", "spp"});
+    RenderSettings& s = scene_.settings;
+    if (auto v = n.find("width")) s.width = v->integer(1, kMaxImageSide);
+    if (auto v = n.find("height")) s.height = v->integer(1, kMaxImageSide);
+    if (auto v = n.find("spp")) s.spp = v->integer(1, kMaxSpp);
+  }
+
+  void readRender(const JsonNode& n) {
+    n.allowKeys({"integrator", "max_depth", "min_weight", "seed"});
+    RenderSettings& s = scene_.settings;
+    if (auto v = n.find("integrator")) {
+      const std::string name = v->string();
+      if (name != "whitted")
+        v->fail(fmt::format("unknown integrator '{}'; available: whitted", name));
+      s.integrator = IntegratorKind::kWhitted;
+    }
+    if (auto v = n.find("max_depth")) s.maxDepth = v->integer(0, kMaxDepth);
+    if (auto v = n.find("min_weight")) s.minWeight = v->numberInRange(0, 1);
+    if (auto v = n.find("seed")) s.seed = v->unsignedInteger();
+  }
+
+  void readMaterials(const JsonNode& n) {
+    n.expectObject();
+    for (const auto& [name, unused] : n.json().items()) {
+      auto m = readMaterial(n[name]);
+      m->name = name;
+      named_[name] = m.get();
+      scene_.materials.push_back(std::move(m));
+    }
+  }
+
+  std::unique_ptr<Material> readMaterial(const JsonNode& n) {
+    n.allowKeys({"type", "ambient", "diffuse", "specular", "shininess", "reflect", "transmit",
+                 "transparency", "ior"});
+    if (auto t = n.find("type"); t && t->string() != "phong")
+      t->fail(fmt::format("unknown material type '{}'; available: phong", t->string()));
+    auto m = std::make_unique<Material>();
+    if (auto v = n.find("diffuse")) m->diffuse = v->colour();
+    m->ambient = m->diffuse;
+    if (auto v = n.find("ambient")) m->ambient = v->colour();
+    if (auto v = n.find("specular")) m->specular = v->colour();
+    if (auto v = n.find("shininess")) m->shininess = v->numberInRange(0, 1e6f);
+    if (auto v = n.find("reflect")) m->reflect = v->colour();
+    if (auto v = n.find("transmit")) m->transmit = v->colour();
+    if (auto v = n.find("transparency")) m->transparency = v->colour();
+    if (auto v = n.find("ior")) m->ior = v->numberInRange(0, 1e6f, true);
+    return m;
+  }
+
+  const Material* materialRef(const JsonNode& n) {
+    if (n.json().is_string()) {
+      const std::string name = n.string();
+      auto it = named_.find(name);
+      if (it == named_.end()) {
+        std::string known;
+        for (const auto& [k, unused] : named_) known += fmt::format("{}'{}'", known.empty() ? "" : ", ", k);
+        n.fail(fmt::format("unknown material '{}' (defined: {})", name, known.empty() ? "none" : known));
+      }
+      return it->second;
+    }
+    if (!n.json().is_object()) n.fail("expected a material name or an inline material object");
+    auto m = readMaterial(n);
+    m->name = n.path();
+    scene_.materials.push_back(std::move(m));
+    return scene_.materials.back().get();
+  }
+
+  void readLight(const JsonNode& n) {
+    const std::string type = n["type"].string();
+    if (type == "point") {
+      n.allowKeys({"type", "position", "intensity", "attenuation"});
+      Vec3 att{1, 0, 0};
+      if (auto a = n.find("attenuation")) {
+        att = a->colour();  // three non-negative coefficients
+        if (!(maxComponent(att) > 0)) a->fail("attenuation coefficients must not all be zero");
+      }
+      scene_.lights.push_back(
+          std::make_unique<PointLight>(n["position"].vec3(), n["intensity"].colour(), att));
+    } else if (type == "directional") {
+      n.allowKeys({"type", "direction", "intensity"});
+      scene_.lights.push_back(std::make_unique<DirectionalLight>(n["direction"].nonZeroVec3(),
+                                                                 n["intensity"].colour()));
+    } else {
+      n["type"].fail(fmt::format("unknown light type '{}'; available: point, directional", type));
+    }
+  }
+
+  Transform readTransform(const JsonNode& n) {
+    Transform t;
+    for (size_t i = 0; i < n.size(); ++i) {
+      const JsonNode op = n[i];
+      op.expectObject();
+      if (op.json().size() != 1)
+        op.fail("each transform step is an object with exactly one of 'scale', 'rotate', "
+                "'translate', 'matrix'");
+      op.allowKeys({"scale", "rotate", "translate", "matrix"});
+      if (auto s = op.find("scale")) {
+        const Vec3 v = s->json().is_number() ? Vec3{s->number()} : s->vec3();
+        if (v.x == 0 || v.y == 0 || v.z == 0) s->fail("scale factors must not be zero");
+        t = t.then(Transform::scale(v));
+      } else if (auto r = op.find("rotate")) {
+        r->allowKeys({"axis", "degrees"});
+        t = t.then(Transform::rotate((*r)["axis"].nonZeroVec3(), (*r)["degrees"].number()));
+      } else if (auto d = op.find("translate")) {
+        t = t.then(Transform::translate(d->vec3()));
+      } else {
+        const JsonNode m = op["matrix"];
+        if (m.size() != 4) m.fail("expected 4 rows of 4 numbers");
+        Matrix4 mat;
+        for (size_t r = 0; r < 4; ++r) {
+          if (m[r].size() != 4) m[r].fail("expected a row of 4 numbers");
+          for (size_t c = 0; c < 4; ++c) mat.m[r][c] = m[r][c].number();
+        }
+        Matrix4 inv;
+        if (!mat.inverse(&inv)) m.fail("the matrix is singular");
+        t = t.then(Transform(mat, inv));
+      }
+    }
+    return t;
+  }
+
+  void readObject(const JsonNode& n) {
+    const std::string type = n["type"].string();
+    if (type == "sphere") {
+      n.allowKeys({"type", "center", "radius", "material"});
+      const Vec3 c = n["center"].vec3();
+      const float r = n["radius"].numberInRange(0, 1e30f, true);
+      add(std::make_unique<Sphere>(c, r), materialRef(n["material"]));
+    } else if (type == "plane") {
+      n.allowKeys({"type", "point", "normal", "material"});
+      add(std::make_unique<Plane>(n["point"].vec3(), n["normal"].nonZeroVec3()),
+          materialRef(n["material"]));
+    } else if (type == "triangle") {
+      readTriangle(n);
+    } else if (type == "mesh") {
+      readMesh(n);
+    } else {
+      n["type"].fail(fmt::format("unknown object type '{}'; available: sphere, plane, triangle, mesh", type));
+    }
+  }
+
+  void readTriangle(const JsonNode& n) {
+    n.allowKeys({"type", "vertices", "normals", "uvs", "material", "transform"});
+    auto mesh = std::make_shared<TriangleMesh>();
+    const JsonNode vs = n["vertices"];
+    if (vs.size() != 3) vs.fail(fmt::format("expected 3 vertices, got {}", vs.size()));
+    for (size_t k = 0; k < 3; ++k) mesh->positions.push_back(vs[k].vec3());
+    if (auto ns = n.find("normals")) {
+      if (ns->size() != 3) ns->fail(fmt::format("expected 3 normals, got {}", ns->size()));
+      for (size_t k = 0; k < 3; ++k) mesh->normals.push_back((*ns)[k].nonZeroVec3());
+    }
+    if (auto us = n.find("uvs")) {
+      if (us->size() != 3) us->fail(fmt::format("expected 3 uvs, got {}", us->size()));
+      for (size_t k = 0; k < 3; ++k) mesh->uvs.push_back((*us)[k].vec2());
+    }
+    mesh->indices = {0, 1, 2};
+    if (auto t = n.find("transform")) mesh->apply(readTransform(*t));
+    if (mesh->isDegenerate(0)) vs.fail("the triangle is degenerate (zero area)");
+    add(std::make_unique<Triangle>(std::move(mesh), 0), materialRef(n["material"]));
+  }
+
+  void readMesh(const JsonNode& n) {
+    n.allowKeys({"type", "file", "material", "transform"});
+    const JsonNode fileNode = n["file"];
+    const std::filesystem::path path = baseDir_ / fileNode.string();
+    ObjMesh obj;
+    try {
+      if (path.extension() != ".obj" && path.extension() != ".OBJ")
+        throw InputError(fmt::format("'{}' is not an OBJ file (.obj)", path.string()));
+      obj = readObj(path);
+    } catch (const InputError& e) {
+      fileNode.fail(e.what());
+    }
+    if (auto t = n.find("transform")) obj.mesh->apply(readTransform(*t));
+    const Material* override = n.has("material") ? materialRef(n["material"]) : nullptr;
+    std::vector<const Material*> fromFile;
+    for (const Material& m : obj.materials) {
+      scene_.materials.push_back(std::make_unique<Material>(m));
+      fromFile.push_back(scene_.materials.back().get());
+    }
+    const Material* fallback = nullptr;
+    size_t degenerate = 0;
+    for (size_t t = 0; t < obj.mesh->triangleCount(); ++t) {
+      if (obj.mesh->isDegenerate(t)) {
+        ++degenerate;
+        continue;
+      }
+      const Material* m = override;
+      if (!m && obj.triangleMaterial[t] >= 0) m = fromFile[obj.triangleMaterial[t]];
+      if (!m) {
+        if (!fallback) {
+          scene_.materials.push_back(std::make_unique<Material>());
+          scene_.materials.back()->name = "default";
+          scene_.materials.back()->ambient = scene_.materials.back()->diffuse;
+          fallback = scene_.materials.back().get();
+        }
+        m = fallback;
+      }
+      add(std::make_unique<Triangle>(obj.mesh, uint32_t(t)), m);
+    }
+    for (auto& w : obj.warnings) warn(std::move(w));
+    if (degenerate)
+      warn(fmt::format("{}: {}: skipped {} degenerate triangle(s) of {}", fileNode.file(),
+                       fileNode.path(), degenerate, obj.mesh->triangleCount()));
+  }
+
+  void add(std::unique_ptr<Shape> shape, const Material* material) {
+    primitives_.push_back({shape.get(), material});
+    scene_.shapes.push_back(std::move(shape));
+  }
+
+  void warn(std::string message) {
+    if (warnings_) warnings_->push_back(std::move(message));
+  }
+
+  Scene& scene_;
+  std::filesystem::path baseDir_;
+  std::vector<std::string>* warnings_;
+  std::map<std::string, const Material*> named_;
+  std::vector<Primitive> primitives_;
+};
+
+std::pair<int, int> lineAndColumn(const std::string& text, size_t byte) {
+  int line = 1, column = 1;
+  for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+}  // namespace
+
+Scene loadSceneFromText(const std::string& text, const std::string& fileName,
+                        const std::filesystem::path& baseDir, std::vector<std::string>* warnings) {
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/false);
+  } catch (const nlohmann::json::parse_error& e) {
+    const auto [line, column] = lineAndColumn(text, e.byte);
+    std::string what = e.what();
+    // nlohmann's message reads "[json.exception.parse_error.101] parse error at line L,
+    // column C: <reason>"; keep the reason, the position is ours.
+    if (auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
+    throw InputError(fmt::format("{}:{}:{}: JSON syntax error: {}", fileName, line, column, what));
+  }
+  Scene scene;
+  Loader(scene, baseDir, warnings).load(JsonNode(json, "", fileName));
+  return scene;
+}
+
+Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(fmt::format("{}: is a directory, not a scene file", file.string()));
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot read scene: {}", file.string(), std::strerror(errno)));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str();
+  if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte order mark
+  return loadSceneFromText(text, file.string(), file.parent_path(), warnings);
+}
+
+}  // namespace kousen

@@ -1,0 +1,17 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace kousen {
+
+// Produces `path` all at once: `write` fills a temporary file in the same folder, which is then
+// renamed over `path` (atomic on POSIX). On failure the temporary is removed, `path` is left
+// as it was, and the exception goes on.
+void replaceAtomically(const std::filesystem::path& path,
+                       const std::function<void(const std::filesystem::path& tmp)>& write);
+
+void writeTextAtomically(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace kousen

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+
+add_executable(kousen_tests
+  test_sphere.cpp
+  test_triangle.cpp
+  test_plane.cpp
+  test_camera.cpp
+  test_optics.cpp
+  test_transform.cpp
+  test_pixel_sampler.cpp
+  test_whitted.cpp
+  test_render.cpp
+  test_robustness.cpp
+  test_scene_errors.cpp
+  test_obj.cpp
+  test_image.cpp
+)
+target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
+target_compile_definitions(kousen_tests PRIVATE
+  KOUSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KOUSEN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+include(GoogleTest)
+gtest_discover_tests(kousen_tests DISCOVERY_TIMEOUT 60)
+
+# End-to-end tests of the command line: they run the real binary.
+add_executable(kousen_cli_tests test_cli.cpp)
+target_link_libraries(kousen_cli_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
+target_compile_definitions(kousen_cli_tests PRIVATE
+  KOUSEN_BINARY="$<TARGET_FILE:kousen>"
+  KOUSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(kousen_cli_tests kousen)
+gtest_discover_tests(kousen_cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,82 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "kousen/scene/error.h"
+#include "kousen/scene/obj_reader.h"
+
+namespace kousen {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path writeTemp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "kousen-obj-tests";
+  fs::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+TEST(ObjReader, QuadIsFannedIntoTwoTrianglesWithSharedVertices) {
+  const ObjMesh obj = readObj(writeTemp("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  EXPECT_EQ(obj.mesh->triangleCount(), 2u);
+  EXPECT_EQ(obj.mesh->positions.size(), 4u);
+  EXPECT_TRUE(obj.mesh->normals.empty());
+  EXPECT_TRUE(obj.mesh->uvs.empty());
+  EXPECT_EQ(obj.triangleMaterial, (std::vector<int>{-1, -1}));
+}
+
+TEST(ObjReader, NegativeIndicesCountFromTheEnd) {
+  const ObjMesh obj = readObj(writeTemp("neg.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n"));
+  ASSERT_EQ(obj.mesh->triangleCount(), 1u);
+  EXPECT_EQ(obj.mesh->positions[obj.mesh->indices[1]], Vec3(1, 0, 0));
+}
+
+TEST(ObjReader, NormalsAndUvsFollowTheirOwnIndices) {
+  const ObjMesh obj = readObj(writeTemp("nuv.obj",
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0.5 0.25\nvt 1 1\nf 1/1/1 2/2/1 3/1/1\n"));
+  ASSERT_EQ(obj.mesh->normals.size(), 3u);
+  ASSERT_EQ(obj.mesh->uvs.size(), 3u);
+  EXPECT_EQ(obj.mesh->normals[0], Vec3(0, 0, 1));
+  EXPECT_EQ(obj.mesh->uvs[obj.mesh->indices[1]].x, 1.0f);
+}
+
+TEST(ObjReader, MaterialsComeFromTheMtl) {
+  writeTemp("m.mtl", "newmtl shiny\nKd 0.5 0.25 1\nKs 0.1 0.2 0.3\nNs 50\nd 0.75\n");
+  const ObjMesh obj = readObj(writeTemp("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"));
+  ASSERT_EQ(obj.materials.size(), 1u);
+  EXPECT_EQ(obj.triangleMaterial, (std::vector<int>{0}));
+  EXPECT_EQ(obj.materials[0].diffuse, Rgb(0.5f, 0.25f, 1));
+  EXPECT_EQ(obj.materials[0].specular, Rgb(0.1f, 0.2f, 0.3f));
+  EXPECT_EQ(obj.materials[0].shininess, 50);
+  EXPECT_FLOAT_EQ(obj.materials[0].transparency.x, 0.25f);
+}
+
+TEST(ObjReader, ErrorsNameTheFile) {
+  EXPECT_THROW(readObj("/no/such/file.obj"), InputError);
+  EXPECT_THROW(readObj(fs::temp_directory_path()), InputError);
+  EXPECT_THROW(readObj(writeTemp("empty.obj", "# nothing\n")), InputError);
+  try {
+    readObj(writeTemp("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"));
+    ADD_FAILURE() << "out-of-range index accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("range.obj"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ObjReader, TheShippedCornellBox) {
+  const ObjMesh obj = readObj(KOUSEN_SOURCE_DIR "/scenes/models/cornell_box.obj");
+  EXPECT_EQ(obj.mesh->triangleCount(), 36u);  // 18 quads
+  EXPECT_EQ(obj.materials.size(), 5u);
+}
+
+TEST(ObjReader, TheStanfordBunnyFromSharedData) {
+  const fs::path bunny = KOUSEN_SHARED_DIR "/data/meshes/stanford-bunny.obj";
+  if (!fs::exists(bunny)) GTEST_SKIP() << "../shared/data is not present";
+  const ObjMesh obj = readObj(bunny);
+  EXPECT_GT(obj.mesh->triangleCount(), 60000u);
+}
+
+}  // namespace
+}  // namespace kousen

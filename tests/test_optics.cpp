@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "kousen/render/optics.h"
+
+namespace kousen {
+namespace {
+
+Vec3 randomUnit(std::mt19937& rng) {
+  std::normal_distribution<float> g;
+  return normalize(Vec3{g(rng), g(rng), g(rng)});
+}
+
+TEST(Refraction, ObeysSnellsLawOnRandomDirections) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> iors(1.0f, 2.5f);
+  int refracted = 0;
+  for (int i = 0; i < 10000; ++i) {
+    Vec3 n = randomUnit(rng), d = randomUnit(rng);
+    if (dot(d, n) > 0) n = -n;  // N faces the incoming ray
+    const float n1 = iors(rng), n2 = iors(rng);
+    const auto d2 = refract(d, n, n1 / n2);
+    const float sin1 = length(cross(d, n));
+    if (!d2) {
+      EXPECT_GT(n1 / n2 * sin1, 1 - 1e-5f);  // only past the critical angle
+      continue;
+    }
+    ++refracted;
+    EXPECT_NEAR(length(*d2), 1, 1e-4);                              // unit, as D was
+    EXPECT_NEAR(n1 * sin1, n2 * length(cross(*d2, n)), 2e-4);       // n1 sin θ1 = n2 sin θ2
+    EXPECT_NEAR(dot(*d2, cross(d, n)), 0, 1e-4);                    // in the plane of incidence
+    EXPECT_LT(dot(*d2, n), 0);                                      // through the surface
+  }
+  EXPECT_GT(refracted, 5000);
+}
+
+TEST(Refraction, TotalInternalReflectionPastTheCriticalAngle) {
+  const Vec3 n{0, 1, 0};
+  const float r = 1.5f;  // glass to air
+  const float critical = std::asin(1 / r);
+  auto dirAt = [](float theta) { return Vec3{std::sin(theta), -std::cos(theta), 0}; };
+  EXPECT_TRUE(refract(dirAt(critical - 1e-3f), n, r));
+  EXPECT_FALSE(refract(dirAt(critical + 1e-3f), n, r));
+}
+
+TEST(Refraction, NormalIncidenceGoesStraightThrough) {
+  const auto d2 = refract({0, -1, 0}, {0, 1, 0}, 1 / 1.5f);
+  ASSERT_TRUE(d2);
+  EXPECT_NEAR(d2->y, -1, 1e-6);
+  EXPECT_NEAR(d2->x, 0, 1e-6);
+}
+
+TEST(Reflection, MirrorsAboutTheNormal) {
+  const Vec3 r = reflect(normalize(Vec3{1, -1, 0}), {0, 1, 0});
+  EXPECT_NEAR(r.x, std::sqrt(0.5f), 1e-6);
+  EXPECT_NEAR(r.y, std::sqrt(0.5f), 1e-6);
+}
+
+}  // namespace
+}  // namespace kousen

@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "kousen/render/aov.h"
+#include "test_util.h"
+
+namespace kousen {
+namespace {
+
+using test::sceneFromJson;
+
+Image renderAov(const Scene& scene, Aov aov, int threads = 1) {
+  const RenderSettings& s = scene.settings;
+  AovIntegrator integrator(scene, aov);
+  return render(scene.camera.make(s.width, s.height), integrator,
+                {s.width, s.height, s.spp, s.seed, threads})
+      .image;
+}
+
+// The lecture's first picture, measured: a sphere of radius r at distance d on the view axis
+// projects onto the screen (distance h) as a disc of radius h·r / √(d² − r²).
+TEST(HitMask, CoversTheSpheresAnalyticDiscWithinOnePercent) {
+  const float d = 10, r = 2, h = 2, half = 1;  // screen window (−1, 1)², at h = 2
+  const Scene scene = sceneFromJson(fmt::format(R"({{
+    "camera": {{"eye": [0, 0, {}], "view": [0, 0, -1],
+                "screen": {{"left": -1, "right": 1, "bottom": -1, "top": 1, "distance": {}}}}},
+    "image": {{"width": 64, "height": 64}},
+    "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": {}, "material": {{"diffuse": 1}}}}]
+  }})", d, h, r));
+  const Image mask = renderAov(scene, Aov::kHitmask);
+  int covered = 0;
+  for (const Rgb& p : mask.pixels) {
+    ASSERT_TRUE(p == Rgb(1, 0, 0) || p == Rgb(0.0f)) << "hit mask pixels are red or black";
+    covered += p.x == 1;
+  }
+  const double rho = h * r / std::sqrt(d * d - r * r);
+  const double expected = M_PI * rho * rho / (2 * half * 2 * half) * 64 * 64;
+  EXPECT_NEAR(covered / expected, 1.0, 0.01) << covered << " of expected " << expected;
+}
+
+TEST(Aov, DepthIsTheDistanceFromTheEye) {
+  const Scene scene = sceneFromJson(R"({
+    "camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "fov": 1},
+    "image": {"width": 1, "height": 1},
+    "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"diffuse": [0.1, 0.2, 0.3]}}]
+  })");
+  EXPECT_NEAR(renderAov(scene, Aov::kDepth).at(0, 0).x, 4.0f, 1e-4);
+  EXPECT_NEAR(renderAov(scene, Aov::kNormal).at(0, 0).z, 1.0f, 1e-5);
+  EXPECT_EQ(renderAov(scene, Aov::kAlbedo).at(0, 0), Rgb(0.1f, 0.2f, 0.3f));
+}
+
+TEST(Render, SameImageBitForBitOnOneAndTwoThreads) {
+  Scene scene = sceneFromJson(R"({
+    "camera": {"eye": [0, 1, 6], "look_at": [0, 0.5, 0], "fov": 40},
+    "image": {"width": 48, "height": 40, "spp": 5},
+    "ambient": 0.1, "background": [0.2, 0.3, 0.5],
+    "lights": [{"type": "point", "position": [3, 5, 4], "intensity": 1}],
+    "objects": [
+      {"type": "sphere", "center": [-0.6, 0.6, 0], "radius": 0.6, "material": {"diffuse": [0.8, 0.2, 0.2], "specular": 0.3}},
+      {"type": "sphere", "center": [0.7, 0.5, 0.5], "radius": 0.5, "material": {"diffuse": 0, "transmit": 0.9, "ior": 1.5, "reflect": 0.1}},
+      {"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {"diffuse": 0.6, "reflect": 0.3}}
+    ]
+  })");
+  const RenderResult one = test::renderWhitted(scene, 1), two = test::renderWhitted(scene, 2);
+  ASSERT_EQ(one.image.pixels.size(), two.image.pixels.size());
+  EXPECT_TRUE(one.image.pixels == two.image.pixels);
+  EXPECT_EQ(one.rays.total(), two.rays.total());
+  scene.settings.seed = 1;  // and the seed does change the jitter
+  EXPECT_FALSE(test::renderWhitted(scene, 2).image.pixels == two.image.pixels);
+}
+
+}  // namespace
+}  // namespace kousen

@@ -1,0 +1,77 @@
+// Spawned rays must not re-hit their own surface (shadow acne) nor pass through thin walls,
+// whatever the scene's scale: the same scene scaled by 1e-3 and 1e4 must render as at scale 1.
+
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include "test_util.h"
+
+namespace kousen {
+namespace {
+
+std::string scaledScene(double s) {
+  // Spheres on a triangle floor, a glass ball, a mirror, and a thin wall (0.001 thick) between
+  // the key light and the back half of the floor. No falloff, so the light does not scale.
+  return fmt::format(R"({{
+    "camera": {{"eye": [{0}, {1}, {2}], "look_at": [0, {3}, 0], "fov": 45}},
+    "image": {{"width": 64, "height": 48}},
+    "ambient": 0.1, "background": [0.1, 0.1, 0.2],
+    "render": {{"max_depth": 6}},
+    "lights": [{{"type": "point", "position": [{4}, {5}, {6}], "intensity": 0.8}},
+               {{"type": "directional", "direction": [-1, -2, -1], "intensity": 0.3}}],
+    "objects": [
+      {{"type": "sphere", "center": [{7}, {8}, 0], "radius": {8}, "material": {{"diffuse": [0.8, 0.3, 0.2], "specular": 0.4, "shininess": 40}}}},
+      {{"type": "sphere", "center": [{9}, {10}, {11}], "radius": {10}, "material": {{"diffuse": 0, "transmit": 0.9, "reflect": 0.1, "ior": 1.5}}}},
+      {{"type": "sphere", "center": [0, {10}, {12}], "radius": {10}, "material": {{"diffuse": 0.1, "reflect": 0.8}}}},
+      {{"type": "triangle", "vertices": [[{13}, 0, {13}], [{14}, 0, {13}], [{13}, 0, {14}]], "material": {{"diffuse": 0.7}}}},
+      {{"type": "triangle", "vertices": [[{14}, 0, {14}], [{13}, 0, {14}], [{14}, 0, {13}]], "material": {{"diffuse": 0.7}}}},
+      {{"type": "triangle", "vertices": [[{15}, 0, {16}], [{15}, {17}, {16}], [{15}, 0, {18}]], "material": {{"diffuse": 0.5}}}},
+      {{"type": "triangle", "vertices": [[{19}, 0, {16}], [{19}, {17}, {16}], [{19}, 0, {18}]], "material": {{"diffuse": 0.5}}}}
+    ]}})",
+      0.5 * s, 2.5 * s, 6 * s, 0.5 * s, 4 * s, 6 * s, 3 * s, -1 * s, 0.8 * s, 1.2 * s, 0.6 * s,
+      1.5 * s, -1.5 * s, -10 * s, 10 * s, 1.8 * s, -10 * s, 3 * s, 10 * s, 1.801 * s);
+}
+
+// Fraction of pixels that differ by more than `tol` in some channel.
+double differingFraction(const Image& a, const Image& b, float tol) {
+  size_t differ = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    differ += maxComponent(abs(a.pixels[i] - b.pixels[i])) > tol;
+  return double(differ) / double(a.pixels.size());
+}
+
+class ScaleInvariance : public ::testing::TestWithParam<double> {};
+
+TEST_P(ScaleInvariance, ScaledSceneRendersLikeTheOriginal) {
+  const Image reference = test::renderWhitted(test::sceneFromJson(scaledScene(1))).image;
+  const Image scaled = test::renderWhitted(test::sceneFromJson(scaledScene(GetParam()))).image;
+  // Acne or leaks would change whole regions; float rounding moves at most a few edge pixels.
+  EXPECT_LT(differingFraction(reference, scaled, 0.02f), 0.005) << "scale " << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Scales, ScaleInvariance, ::testing::Values(1e-3, 1e4));
+
+TEST(SelfIntersection, NoAcneOnALitSphereAtAnyScale) {
+  // Every visible point of a sphere lit head-on (and not shadowed by anything else) must get
+  // its full diffuse light: a self-shadowed sample would drop to ambient.
+  for (double s : {1e-3, 1.0, 1e4}) {
+    const Scene scene = test::sceneFromJson(fmt::format(R"({{
+      "camera": {{"eye": [0, 0, {0}], "view": [0, 0, -1], "fov": 30}},
+      "image": {{"width": 64, "height": 64}},
+      "lights": [{{"type": "directional", "direction": [0, 0, -1], "intensity": 1}}],
+      "objects": [{{"type": "sphere", "center": [{1}, {2}, 0], "radius": {3}, "material": {{"diffuse": 1}}}}]
+    }})", 10 * s, 0.1 * s, -0.2 * s, 2 * s));
+    const Image img = test::renderWhitted(scene).image;
+    int lit = 0;
+    for (const Rgb& p : img.pixels) {
+      if (p == Rgb{0.0f}) continue;  // background
+      ++lit;
+      EXPECT_GT(p.x, 0.0f) << "self-shadowed pixel at scale " << s;
+    }
+    EXPECT_GT(lit, 500);
+  }
+}
+
+}  // namespace
+}  // namespace kousen

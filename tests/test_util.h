@@ -1,0 +1,23 @@
+#pragma once
+
+#include <string>
+
+#include "kousen/render/renderer.h"
+#include "kousen/render/whitted.h"
+#include "kousen/scene/scene_loader.h"
+
+namespace kousen::test {
+
+inline Scene sceneFromJson(const std::string& json) {
+  return loadSceneFromText(json, "test.json", KOUSEN_SOURCE_DIR, nullptr);
+}
+
+// Renders the scene with its own settings through the Whitted integrator.
+inline RenderResult renderWhitted(const Scene& scene, int threads = 1) {
+  const RenderSettings& s = scene.settings;
+  WhittedIntegrator integrator(scene);
+  return render(scene.camera.make(s.width, s.height), integrator,
+                {s.width, s.height, s.spp, s.seed, threads});
+}
+
+}  // namespace kousen::test

@@ -1,0 +1,154 @@
+// Analytic pixel values of the Whitted integrator: one pixel looking straight at a unit sphere,
+// so the visible point is (0, 0, 1) with normal N = (0, 0, 1) = V (towards the eye).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "test_util.h"
+
+namespace kousen {
+namespace {
+
+using test::renderWhitted;
+using test::sceneFromJson;
+
+std::string onePixelScene(const std::string& material, const std::string& lights,
+                          const std::string& extraObjects = "", const std::string& extra = "") {
+  return fmt::format(R"({{
+    "camera": {{"eye": [0, 0, 5], "view": [0, 0, -1], "fov": 1}},
+    "image": {{"width": 1, "height": 1}},
+    "background": [0.2, 0.3, 0.5], "ambient": [0.1, 0.2, 0.3] {3},
+    "lights": [{1}],
+    "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {0}}} {2}]
+  }})",
+                     material, lights, extraObjects, extra);
+}
+
+Rgb pixel(const std::string& json, RayCounts* counts = nullptr) {
+  const RenderResult r = renderWhitted(sceneFromJson(json));
+  if (counts) *counts = r.rays;
+  return r.image.at(0, 0);
+}
+
+void expectRgb(const Rgb& got, const Rgb& want, float tol = 1e-5f) {
+  EXPECT_NEAR(got.x, want.x, tol);
+  EXPECT_NEAR(got.y, want.y, tol);
+  EXPECT_NEAR(got.z, want.z, tol);
+}
+
+const char* kRed = R"({"diffuse": [0.8, 0.1, 0.1], "specular": [0.3, 0.3, 0.3], "shininess": 60})";
+
+TEST(Whitted, HeadOnLightGivesAmbientPlusDiffusePlusSpecular) {
+  // N·L = 1 and R·V = 1: I = k_a·I_a + I_L·(k_d + k_s).
+  const Rgb c = pixel(onePixelScene(kRed, R"({"type": "directional", "direction": [0, 0, -1], "intensity": 0.5})"));
+  expectRgb(c, Rgb{0.8f, 0.1f, 0.1f} * Rgb{0.1f, 0.2f, 0.3f} + 0.5f * Rgb{1.1f, 0.4f, 0.4f});
+}
+
+TEST(Whitted, ObliqueLightFollowsLambertAndPhong) {
+  const float a = 0.6f;  // light 0.6 rad off the normal, in the xz plane
+  const std::string light = fmt::format(
+      R"({{"type": "directional", "direction": [{}, 0, {}], "intensity": 1}})", -std::sin(a), -std::cos(a));
+  const Rgb c = pixel(onePixelScene(kRed, light));
+  // R = reflect(−L, N) makes angle a with V too: specular k_s·cos(a)^n.
+  const Rgb want = Rgb{0.8f, 0.1f, 0.1f} * Rgb{0.1f, 0.2f, 0.3f} +
+                   Rgb{0.8f, 0.1f, 0.1f} * std::cos(a) + Rgb{0.3f} * std::pow(std::cos(a), 60.0f);
+  expectRgb(c, want);
+}
+
+TEST(Whitted, PointLightAttenuation) {
+  // Light 3 units from the visible point, inverse-square: intensity 9 / 3² = 1.
+  const Rgb c = pixel(onePixelScene(R"({"diffuse": 0.5})",
+                                    R"({"type": "point", "position": [0, 0, 4], "intensity": 9, "attenuation": [0, 0, 1]})"));
+  expectRgb(c, Rgb{0.5f} * Rgb{0.1f, 0.2f, 0.3f} + Rgb{0.5f});
+}
+
+TEST(Whitted, PointShadowedFromEveryLightIsExactlyAmbient) {
+  const std::string lights =
+      R"({"type": "point", "position": [0, 0, 10], "intensity": 1},
+         {"type": "directional", "direction": [0, 0, -1], "intensity": 1})";
+  // A wall between the sphere and both lights, behind the eye (the eye looks away from it).
+  const std::string wall =
+      R"(, {"type": "triangle", "vertices": [[-50, -50, 7], [50, -50, 7], [0, 50, 7]], "material": {"diffuse": 0.5}})";
+  const Rgb c = pixel(onePixelScene(kRed, lights, wall));
+  const Rgb ambient = Rgb{0.8f, 0.1f, 0.1f} * Rgb{0.1f, 0.2f, 0.3f};
+  EXPECT_EQ(c, ambient);
+}
+
+TEST(Whitted, SeeThroughOccluderFiltersTheShadowRay) {
+  const std::string light = R"({"type": "directional", "direction": [0, 0, -1], "intensity": 1})";
+  const std::string filter =
+      R"(, {"type": "triangle", "vertices": [[-50, -50, 7], [50, -50, 7], [0, 50, 7]],
+            "material": {"diffuse": 0.5, "transparency": [0.5, 0.25, 1]}})";
+  const Rgb c = pixel(onePixelScene(R"({"diffuse": 0.5})", light, filter));
+  expectRgb(c, Rgb{0.5f} * Rgb{0.1f, 0.2f, 0.3f} + Rgb{0.5f} * Rgb{0.5f, 0.25f, 1});
+}
+
+TEST(Whitted, MirrorShowsWhatIsReflected) {
+  // The centre ray comes straight back to the eye and sees the background.
+  const Rgb c = pixel(onePixelScene(R"({"diffuse": 0, "reflect": [0.5, 1, 1]})", ""));
+  expectRgb(c, Rgb{0.5f, 1, 1} * Rgb{0.2f, 0.3f, 0.5f});
+}
+
+TEST(Whitted, TransparencyComposesFarToNear) {
+  // Front face: (1−τ)·A, then the back face seen from inside: (1−τ)·A, then the background:
+  // C = (1−τ)A + τ((1−τ)A + τB).
+  RayCounts counts;
+  const Rgb c = pixel(onePixelScene(R"({"diffuse": [0.2, 0.2, 0.6], "transparency": 0.5})", ""), &counts);
+  const Rgb A = Rgb{0.2f, 0.2f, 0.6f} * Rgb{0.1f, 0.2f, 0.3f}, B{0.2f, 0.3f, 0.5f};
+  expectRgb(c, 0.5f * A + 0.5f * (0.5f * A + 0.5f * B));
+  EXPECT_EQ(counts.transparency, 2u);
+}
+
+TEST(Whitted, RefractionThroughTheCentreIsUnbent) {
+  // Normal incidence: straight through both interfaces, each weighted k_t.
+  RayCounts counts;
+  const Rgb c = pixel(onePixelScene(R"({"diffuse": 0, "transmit": 0.9, "ior": 1.5})", ""), &counts);
+  expectRgb(c, 0.81f * Rgb{0.2f, 0.3f, 0.5f});
+  EXPECT_EQ(counts.refraction, 2u);
+}
+
+TEST(Whitted, MaxDepthZeroTracesOnlyTheCameraRay) {
+  RayCounts counts;
+  const Rgb c = pixel(onePixelScene(R"({"diffuse": 0, "reflect": 1})", "", "",
+                                    R"(, "render": {"max_depth": 0})"), &counts);
+  EXPECT_EQ(c, Rgb{0.0f});
+  EXPECT_EQ(counts.reflection, 0u);
+  EXPECT_EQ(counts.camera, 1u);
+}
+
+TEST(Whitted, LightBranchesBelowTheWeightCutoffAreNotTraced) {
+  RayCounts counts;
+  pixel(onePixelScene(R"({"diffuse": 0.5, "reflect": 0.01})", "", "",
+                      R"(, "render": {"min_weight": 0.05})"), &counts);
+  EXPECT_EQ(counts.reflection, 0u);
+  pixel(onePixelScene(R"({"diffuse": 0.5, "reflect": 0.1})", "", "",
+                      R"(, "render": {"min_weight": 0.05})"), &counts);
+  EXPECT_EQ(counts.reflection, 1u);
+}
+
+TEST(Whitted, TotalInternalReflectionTurnsBack) {
+  // A ray inside a glass slab at 60° from the normal (critical angle 41.8°) cannot leave.
+  // Set up as a camera inside the slab looking at its top face; the reflected ray then sees
+  // the bottom face's far side: with no lights and no ambient everything there is black except
+  // the background, which is only reachable by refraction. So TIR ⇒ black, refraction ⇒ bright.
+  const std::string scene = [](float degrees) {
+    const float a = degrees * float(M_PI) / 180;
+    return fmt::format(R"({{
+      "camera": {{"eye": [0, 0, 0], "view": [{}, {}, 0], "up": [0, 0, 1], "fov": 0.1}},
+      "image": {{"width": 1, "height": 1}}, "background": 1,
+      "objects": [
+        {{"type": "plane", "point": [0, 1, 0], "normal": [0, 1, 0], "material": {{"diffuse": 0, "transmit": 1, "ior": 1.5}}}},
+        {{"type": "plane", "point": [0, -1, 0], "normal": [0, -1, 0], "material": {{"diffuse": 0}}}}
+      ]}})", std::sin(a), std::cos(a));
+  }(60);
+  RayCounts counts;
+  const Rgb c = pixel(scene, &counts);
+  EXPECT_EQ(c, Rgb{0.0f});
+  EXPECT_EQ(counts.reflection, 1u);
+  EXPECT_EQ(counts.refraction, 0u);
+}
+
+}  // namespace
+}  // namespace kousen
