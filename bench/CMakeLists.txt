@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(kousen_bench_kernels kernels.cpp)
+target_link_libraries(kousen_bench_kernels PRIVATE kousen_core benchmark::benchmark_main)

@@ -16,9 +16,9 @@ const ScreenWindow kWindow{-1, 1, -0.75f, 0.75f, 2};
 
 TEST(Camera, ScreenMappingGivesTheLectureDirections) {
   Camera cam({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, kWindow, 640, 480);
-  expectVec(cam.direction(0, 0), {-1, -0.75f, -2});      // (xi, yi) = (xo, yo): bottom left
-  expectVec(cam.direction(640, 480), {1, 0.75f, -2});    // top right
-  expectVec(cam.direction(320, 240), {0, 0, -2});        // centre: Do = (0, 0, −h)
+  expectVec(cam.direction(0, 0), {-1, -0.75f, -2});    // (xi, yi) = (xo, yo): bottom left
+  expectVec(cam.direction(640, 480), {1, 0.75f, -2});  // top right
+  expectVec(cam.direction(320, 240), {0, 0, -2});      // centre: Do = (0, 0, −h)
   // xs = (right − left)/w · (xi − xo) + left
   expectVec(cam.direction(160, 120), {-0.5f, -0.375f, -2});
 }
@@ -29,8 +29,8 @@ TEST(Camera, ViewRotationFollowsTheLectureAxes) {
   expectVec(cam.axisZ(), {-1, 0, 0});
   expectVec(cam.axisX(), {0, 0, 1});
   expectVec(cam.axisY(), {0, 1, 0});
-  expectVec(cam.direction(320, 240), {2, 0, 0});           // D = R·(0, 0, −h) points along V
-  expectVec(cam.direction(640, 480), {2, 0.75f, 1});       // right is +z, up is +y
+  expectVec(cam.direction(320, 240), {2, 0, 0});      // D = R·(0, 0, −h) points along V
+  expectVec(cam.direction(640, 480), {2, 0.75f, 1});  // right is +z, up is +y
 }
 
 TEST(Camera, UpNeedNotBePerpendicular) {

@@ -23,8 +23,8 @@ struct CliRun {
 
 CliRun kousen(const std::string& args) {
   const fs::path errFile = fs::temp_directory_path() / "kousen-cli-stderr.txt";
-  const std::string cmd = std::string(KOUSEN_BINARY) + " " + args + " 2>" + errFile.string() +
-                          " >/dev/null </dev/null";
+  const std::string cmd =
+      std::string(KOUSEN_BINARY) + " " + args + " 2>" + errFile.string() + " >/dev/null </dev/null";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(errFile);
   std::stringstream ss;
@@ -58,14 +58,16 @@ TEST(Cli, BadSceneIsStatusTwoWithOneMessage) {
     {"type": "sphere", "center": [0,0,0], "radius": -2, "material": {"diffuse": 1}}]})";
   const CliRun r = kousen("render " + bad.string() + " -o " + temp("kousen-bad.png").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("kousen-bad.json: objects[0].radius: must be > 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("kousen-bad.json: objects[0].radius: must be > 0"), std::string::npos)
+      << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_EQ(kousen("render /no/such/scene.json").status, 2);
 }
 
 TEST(Cli, HitmaskAovIsRedAndBlack) {
   const fs::path out = temp("kousen-cli-mask.png");
-  const CliRun r = kousen("render " + kScene + " --aov hitmask --width 32 --height 24 --quiet -o " + out.string());
+  const CliRun r = kousen("render " + kScene + " --aov hitmask --width 32 --height 24 --quiet -o " +
+                          out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "--quiet printed: " << r.err;
   const Image img = readImage(out);
@@ -82,9 +84,10 @@ TEST(Cli, HitmaskAovIsRedAndBlack) {
 
 TEST(Cli, StatsJsonAndSummaryLine) {
   const fs::path out = temp("kousen-cli.exr"), stats = temp("kousen-cli-stats.json");
-  const CliRun r = kousen("render " + std::string(KOUSEN_SOURCE_DIR) +
-                       "/scenes/lecture/08-ray-tree.json --width 40 --height 30 --spp 2 --threads 2 --seed 3 -o " +
-                       out.string() + " --stats " + stats.string());
+  const CliRun r = kousen(
+      "render " + std::string(KOUSEN_SOURCE_DIR) +
+      "/scenes/lecture/08-ray-tree.json --width 40 --height 30 --spp 2 --threads 2 --seed 3 -o " +
+      out.string() + " --stats " + stats.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("Mrays/s"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(std::ifstream(stats));
@@ -102,10 +105,14 @@ TEST(Cli, StatsJsonAndSummaryLine) {
 
 TEST(Cli, CommandLineOverridesTheScene) {
   const fs::path a = temp("kousen-cli-a.pfm"), b = temp("kousen-cli-b.pfm");
-  ASSERT_EQ(kousen("render " + kScene + " -q --width 16 --height 8 --max-depth 0 -o " + a.string()).status, 0);
+  ASSERT_EQ(kousen("render " + kScene + " -q --width 16 --height 8 --max-depth 0 -o " + a.string())
+                .status,
+            0);
   EXPECT_EQ(readImage(a).width, 16);
   EXPECT_EQ(readImage(a).height, 8);
-  ASSERT_EQ(kousen("render " + kScene + " -q --width 16 --height 8 --threads 1 -o " + b.string()).status, 0);
+  ASSERT_EQ(
+      kousen("render " + kScene + " -q --width 16 --height 8 --threads 1 -o " + b.string()).status,
+      0);
 }
 
 }  // namespace

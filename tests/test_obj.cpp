@@ -19,7 +19,8 @@ fs::path writeTemp(const std::string& name, const std::string& text) {
 }
 
 TEST(ObjReader, QuadIsFannedIntoTwoTrianglesWithSharedVertices) {
-  const ObjMesh obj = readObj(writeTemp("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  const ObjMesh obj =
+      readObj(writeTemp("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
   EXPECT_EQ(obj.mesh->triangleCount(), 2u);
   EXPECT_EQ(obj.mesh->positions.size(), 4u);
   EXPECT_TRUE(obj.mesh->normals.empty());
@@ -34,8 +35,9 @@ TEST(ObjReader, NegativeIndicesCountFromTheEnd) {
 }
 
 TEST(ObjReader, NormalsAndUvsFollowTheirOwnIndices) {
-  const ObjMesh obj = readObj(writeTemp("nuv.obj",
-      "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0.5 0.25\nvt 1 1\nf 1/1/1 2/2/1 3/1/1\n"));
+  const ObjMesh obj = readObj(
+      writeTemp("nuv.obj",
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0.5 0.25\nvt 1 1\nf 1/1/1 2/2/1 3/1/1\n"));
   ASSERT_EQ(obj.mesh->normals.size(), 3u);
   ASSERT_EQ(obj.mesh->uvs.size(), 3u);
   EXPECT_EQ(obj.mesh->normals[0], Vec3(0, 0, 1));
@@ -44,7 +46,8 @@ TEST(ObjReader, NormalsAndUvsFollowTheirOwnIndices) {
 
 TEST(ObjReader, MaterialsComeFromTheMtl) {
   writeTemp("m.mtl", "newmtl shiny\nKd 0.5 0.25 1\nKs 0.1 0.2 0.3\nNs 50\nd 0.75\n");
-  const ObjMesh obj = readObj(writeTemp("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"));
+  const ObjMesh obj = readObj(
+      writeTemp("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"));
   ASSERT_EQ(obj.materials.size(), 1u);
   EXPECT_EQ(obj.triangleMaterial, (std::vector<int>{0}));
   EXPECT_EQ(obj.materials[0].diffuse, Rgb(0.5f, 0.25f, 1));

@@ -28,10 +28,10 @@ TEST(Refraction, ObeysSnellsLawOnRandomDirections) {
       continue;
     }
     ++refracted;
-    EXPECT_NEAR(length(*d2), 1, 1e-4);                              // unit, as D was
-    EXPECT_NEAR(n1 * sin1, n2 * length(cross(*d2, n)), 2e-4);       // n1 sin θ1 = n2 sin θ2
-    EXPECT_NEAR(dot(*d2, cross(d, n)), 0, 1e-4);                    // in the plane of incidence
-    EXPECT_LT(dot(*d2, n), 0);                                      // through the surface
+    EXPECT_NEAR(length(*d2), 1, 1e-4);                         // unit, as D was
+    EXPECT_NEAR(n1 * sin1, n2 * length(cross(*d2, n)), 2e-4);  // n1 sin θ1 = n2 sin θ2
+    EXPECT_NEAR(dot(*d2, cross(d, n)), 0, 1e-4);               // in the plane of incidence
+    EXPECT_LT(dot(*d2, n), 0);                                 // through the surface
   }
   EXPECT_GT(refracted, 5000);
 }

@@ -1,7 +1,7 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fmt/format.h>
 
 #include "kousen/render/aov.h"
 #include "test_util.h"
@@ -28,7 +28,8 @@ TEST(HitMask, CoversTheSpheresAnalyticDiscWithinOnePercent) {
                 "screen": {{"left": -1, "right": 1, "bottom": -1, "top": 1, "distance": {}}}}},
     "image": {{"width": 64, "height": 64}},
     "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": {}, "material": {{"diffuse": 1}}}}]
-  }})", d, h, r));
+  }})",
+                                                d, h, r));
   const Image mask = renderAov(scene, Aov::kHitmask);
   int covered = 0;
   for (const Rgb& p : mask.pixels) {

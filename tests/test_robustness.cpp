@@ -1,9 +1,8 @@
 // Spawned rays must not re-hit their own surface (shadow acne) nor pass through thin walls,
 // whatever the scene's scale: the same scene scaled by 1e-3 and 1e4 must render as at scale 1.
 
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include "test_util.h"
 
@@ -29,8 +28,9 @@ std::string scaledScene(double s) {
       {{"type": "triangle", "vertices": [[{15}, 0, {16}], [{15}, {17}, {16}], [{15}, 0, {18}]], "material": {{"diffuse": 0.5}}}},
       {{"type": "triangle", "vertices": [[{19}, 0, {16}], [{19}, {17}, {16}], [{19}, 0, {18}]], "material": {{"diffuse": 0.5}}}}
     ]}})",
-      0.5 * s, 2.5 * s, 6 * s, 0.5 * s, 4 * s, 6 * s, 3 * s, -1 * s, 0.8 * s, 1.2 * s, 0.6 * s,
-      1.5 * s, -1.5 * s, -10 * s, 10 * s, 1.8 * s, -10 * s, 3 * s, 10 * s, 1.801 * s);
+                     0.5 * s, 2.5 * s, 6 * s, 0.5 * s, 4 * s, 6 * s, 3 * s, -1 * s, 0.8 * s,
+                     1.2 * s, 0.6 * s, 1.5 * s, -1.5 * s, -10 * s, 10 * s, 1.8 * s, -10 * s, 3 * s,
+                     10 * s, 1.801 * s);
 }
 
 // Fraction of pixels that differ by more than `tol` in some channel.
@@ -61,7 +61,8 @@ TEST(SelfIntersection, NoAcneOnALitSphereAtAnyScale) {
       "image": {{"width": 64, "height": 64}},
       "lights": [{{"type": "directional", "direction": [0, 0, -1], "intensity": 1}}],
       "objects": [{{"type": "sphere", "center": [{1}, {2}, 0], "radius": {3}, "material": {{"diffuse": 1}}}}]
-    }})", 10 * s, 0.1 * s, -0.2 * s, 2 * s));
+    }})",
+                                                        10 * s, 0.1 * s, -0.2 * s, 2 * s));
     const Image img = test::renderWhitted(scene).image;
     int lit = 0;
     for (const Rgb& p : img.pixels) {

@@ -13,7 +13,8 @@ namespace kousen {
 namespace {
 
 const std::string kCamera = R"("camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]})";
-const std::string kSphere = R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"})";
+const std::string kSphere =
+    R"({"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"})";
 const std::string kMaterials = R"("materials": {"m": {"type": "phong", "diffuse": 0.5}})";
 
 std::string scene(const std::string& camera = kCamera, const std::string& objects = kSphere,
@@ -37,22 +38,27 @@ void expectError(const std::string& json, const std::string& where, const std::s
 TEST(SceneErrors, AValidSceneLoads) { EXPECT_NO_THROW(test::sceneFromJson(scene())); }
 
 TEST(SceneErrors, JsonSyntaxErrorGivesLineAndColumn) {
-  expectError("{\n  \"camera\": {\n    \"eye\": [0, 0 5]\n  }\n}", "test.json:3:", "JSON syntax error");
+  expectError("{\n  \"camera\": {\n    \"eye\": [0, 0 5]\n  }\n}",
+              "test.json:3:", "JSON syntax error");
 }
 
 TEST(SceneErrors, UnknownKeysAreTypos) {
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radus": 1, "material": "m"})"),
-              "objects[0].radus", "did you mean 'radius'");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radus": 1, "material": "m"})"),
+      "objects[0].radus", "did you mean 'radius'");
   expectError(scene(kCamera, kSphere, R"(, "lihgts": [])"), "lihgts", "did you mean 'lights'");
   expectError(scene(kCamera, kSphere, R"(, "frobnicate": 1)"), "frobnicate", "unknown key");
 }
 
 TEST(SceneErrors, WrongTypes) {
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": "big", "material": "m"})"),
-              "objects[0].radius", "expected a number, got a string");
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0], "radius": 1, "material": "m"})"),
-              "objects[0].center", "expected an array of 3 numbers");
-  expectError(scene(kCamera, kSphere, R"(, "image": {"width": 10.5})"), "image.width", "expected an integer");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": "big", "material": "m"})"),
+      "objects[0].radius", "expected a number, got a string");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0,0], "radius": 1, "material": "m"})"),
+      "objects[0].center", "expected an array of 3 numbers");
+  expectError(scene(kCamera, kSphere, R"(, "image": {"width": 10.5})"), "image.width",
+              "expected an integer");
   expectError(scene(kCamera, kSphere, R"(, "lights": {})"), "lights", "expected an array");
 }
 
@@ -65,21 +71,26 @@ TEST(SceneErrors, MissingRequiredKeys) {
 }
 
 TEST(SceneErrors, NonPositiveRadius) {
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": -1, "material": "m"})"),
-              "objects[0].radius", "must be > 0");
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 0, "material": "m"})"),
-              "objects[0].radius", "must be > 0");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": -1, "material": "m"})"),
+      "objects[0].radius", "must be > 0");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 0, "material": "m"})"),
+      "objects[0].radius", "must be > 0");
 }
 
 TEST(SceneErrors, NonPositiveIor) {
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"ior": 0}})"),
-              "objects[0].material.ior", "must be > 0");
+  expectError(
+      scene(kCamera,
+            R"({"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"ior": 0}})"),
+      "objects[0].material.ior", "must be > 0");
 }
 
 TEST(SceneErrors, NonFiniteNumbers) {
   // JSON has no literal for infinity; a number too large for a float is the way one arrives.
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0, 1e39, 0], "radius": 1, "material": "m"})"),
-              "objects[0].center[1]", "finite");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0, 1e39, 0], "radius": 1, "material": "m"})"),
+      "objects[0].center[1]", "finite");
 }
 
 TEST(SceneErrors, DegenerateCameraVectors) {
@@ -94,17 +105,21 @@ TEST(SceneErrors, DegenerateCameraVectors) {
   expectError(scene(R"("camera": {"eye": [0, 5, 0], "view": [0, -1, 0]})"), "camera",
               "give an 'up' vector");
   expectError(scene(R"("camera": {"eye": [0, 0, 5]})"), "camera", "exactly one of 'look_at'");
-  expectError(scene(R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "screen": {"left": 1, "right": -1, "bottom": -1, "top": 1, "distance": 1}})"),
-              "camera.screen.right", "greater than left");
+  expectError(
+      scene(
+          R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "screen": {"left": 1, "right": -1, "bottom": -1, "top": 1, "distance": 1}})"),
+      "camera.screen.right", "greater than left");
 }
 
 TEST(SceneErrors, UnknownMaterialName) {
-  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 1, "material": "gold"})"),
-              "objects[0].material", "unknown material 'gold' (defined: 'm')");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 1, "material": "gold"})"),
+      "objects[0].material", "unknown material 'gold' (defined: 'm')");
 }
 
 TEST(SceneErrors, UnknownTypes) {
-  expectError(scene(kCamera, R"({"type": "torus"})"), "objects[0].type", "unknown object type 'torus'");
+  expectError(scene(kCamera, R"({"type": "torus"})"), "objects[0].type",
+              "unknown object type 'torus'");
   expectError(scene(kCamera, kSphere, R"(, "lights": [{"type": "laser"}])"), "lights[0].type",
               "unknown light type");
   expectError(scene(kCamera, kSphere, R"(, "render": {"integrator": "magic"})"),
@@ -112,8 +127,10 @@ TEST(SceneErrors, UnknownTypes) {
 }
 
 TEST(SceneErrors, DegenerateTriangle) {
-  expectError(scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,1,1],[2,2,2]], "material": "m"})"),
-              "objects[0].vertices", "degenerate");
+  expectError(
+      scene(kCamera,
+            R"({"type": "triangle", "vertices": [[0,0,0],[1,1,1],[2,2,2]], "material": "m"})"),
+      "objects[0].vertices", "degenerate");
 }
 
 TEST(SceneErrors, MissingOrUnreadableMeshFile) {
@@ -127,17 +144,20 @@ TEST(SceneErrors, MissingOrUnreadableMeshFile) {
 
 TEST(SceneErrors, OutOfRangeSettings) {
   expectError(scene(kCamera, kSphere, R"(, "image": {"spp": 0})"), "image.spp", "between 1 and");
-  expectError(scene(kCamera, kSphere, R"(, "render": {"max_depth": -1})"), "render.max_depth", "between 0 and");
+  expectError(scene(kCamera, kSphere, R"(, "render": {"max_depth": -1})"), "render.max_depth",
+              "between 0 and");
   expectError(scene(kCamera, kSphere, R"(, "ambient": [-0.1, 0, 0])"), "ambient[0]", "must be ≥ 0");
 }
 
 TEST(SceneErrors, BadTransforms) {
-  expectError(scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",
+  expectError(
+      scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",
                                  "transform": [{"scale": 0}]})"),
-              "objects[0].transform[0].scale", "must not be zero");
-  expectError(scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",
+      "objects[0].transform[0].scale", "must not be zero");
+  expectError(
+      scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",
                                  "transform": [{"shear": 1}]})"),
-              "objects[0].transform[0].shear", "unknown key");
+      "objects[0].transform[0].shear", "unknown key");
 }
 
 TEST(SceneErrors, MissingSceneFileAndDirectory) {

@@ -23,7 +23,11 @@ TEST(Triangle, ExactTAndBarycentricsAtAKnownPoint) {
 }
 
 TEST(Triangle, EdgesAndVerticesCountAsInside) {
-  for (auto [x, y] : {std::pair{0.5f, 0.0f}, {0.0f, 0.5f}, {0.5f, 0.5f}, {0.0f, 0.0f}, {1.0f, 0.0f},
+  for (auto [x, y] : {std::pair{0.5f, 0.0f},
+                      {0.0f, 0.5f},
+                      {0.5f, 0.5f},
+                      {0.0f, 0.0f},
+                      {1.0f, 0.0f},
                       {0.0f, 1.0f}})
     EXPECT_TRUE(shoot(x, y)) << x << "," << y;
 }
@@ -72,7 +76,8 @@ TEST(Triangle, InterpolatesVertexNormalsAndUvs) {
   auto h = tri.intersect(ray);
   ASSERT_TRUE(h);
   const SurfaceInteraction si = tri.surface(ray, *h);
-  const Vec3 expected = normalize(Vec3{0.25f, 0.5f, 1});  // 0.25·(0,0,1) + 0.25·(1,0,1) + 0.5·(0,1,1)
+  const Vec3 expected =
+      normalize(Vec3{0.25f, 0.5f, 1});  // 0.25·(0,0,1) + 0.25·(1,0,1) + 0.5·(0,1,1)
   EXPECT_NEAR(si.ns.x, expected.x, 1e-6);
   EXPECT_NEAR(si.ns.y, expected.y, 1e-6);
   EXPECT_NEAR(si.ns.z, expected.z, 1e-6);

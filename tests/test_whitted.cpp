@@ -1,10 +1,10 @@
 // Analytic pixel values of the Whitted integrator: one pixel looking straight at a unit sphere,
 // so the visible point is (0, 0, 1) with normal N = (0, 0, 1) = V (towards the eye).
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fmt/format.h>
 
 #include "test_util.h"
 
@@ -42,14 +42,16 @@ const char* kRed = R"({"diffuse": [0.8, 0.1, 0.1], "specular": [0.3, 0.3, 0.3], 
 
 TEST(Whitted, HeadOnLightGivesAmbientPlusDiffusePlusSpecular) {
   // N·L = 1 and R·V = 1: I = k_a·I_a + I_L·(k_d + k_s).
-  const Rgb c = pixel(onePixelScene(kRed, R"({"type": "directional", "direction": [0, 0, -1], "intensity": 0.5})"));
+  const Rgb c = pixel(
+      onePixelScene(kRed, R"({"type": "directional", "direction": [0, 0, -1], "intensity": 0.5})"));
   expectRgb(c, Rgb{0.8f, 0.1f, 0.1f} * Rgb{0.1f, 0.2f, 0.3f} + 0.5f * Rgb{1.1f, 0.4f, 0.4f});
 }
 
 TEST(Whitted, ObliqueLightFollowsLambertAndPhong) {
   const float a = 0.6f;  // light 0.6 rad off the normal, in the xz plane
-  const std::string light = fmt::format(
-      R"({{"type": "directional", "direction": [{}, 0, {}], "intensity": 1}})", -std::sin(a), -std::cos(a));
+  const std::string light =
+      fmt::format(R"({{"type": "directional", "direction": [{}, 0, {}], "intensity": 1}})",
+                  -std::sin(a), -std::cos(a));
   const Rgb c = pixel(onePixelScene(kRed, light));
   // R = reflect(−L, N) makes angle a with V too: specular k_s·cos(a)^n.
   const Rgb want = Rgb{0.8f, 0.1f, 0.1f} * Rgb{0.1f, 0.2f, 0.3f} +
@@ -59,8 +61,9 @@ TEST(Whitted, ObliqueLightFollowsLambertAndPhong) {
 
 TEST(Whitted, PointLightAttenuation) {
   // Light 3 units from the visible point, inverse-square: intensity 9 / 3² = 1.
-  const Rgb c = pixel(onePixelScene(R"({"diffuse": 0.5})",
-                                    R"({"type": "point", "position": [0, 0, 4], "intensity": 9, "attenuation": [0, 0, 1]})"));
+  const Rgb c = pixel(onePixelScene(
+      R"({"diffuse": 0.5})",
+      R"({"type": "point", "position": [0, 0, 4], "intensity": 9, "attenuation": [0, 0, 1]})"));
   expectRgb(c, Rgb{0.5f} * Rgb{0.1f, 0.2f, 0.3f} + Rgb{0.5f});
 }
 
@@ -95,7 +98,8 @@ TEST(Whitted, TransparencyComposesFarToNear) {
   // Front face: (1−τ)·A, then the back face seen from inside: (1−τ)·A, then the background:
   // C = (1−τ)A + τ((1−τ)A + τB).
   RayCounts counts;
-  const Rgb c = pixel(onePixelScene(R"({"diffuse": [0.2, 0.2, 0.6], "transparency": 0.5})", ""), &counts);
+  const Rgb c =
+      pixel(onePixelScene(R"({"diffuse": [0.2, 0.2, 0.6], "transparency": 0.5})", ""), &counts);
   const Rgb A = Rgb{0.2f, 0.2f, 0.6f} * Rgb{0.1f, 0.2f, 0.3f}, B{0.2f, 0.3f, 0.5f};
   expectRgb(c, 0.5f * A + 0.5f * (0.5f * A + 0.5f * B));
   EXPECT_EQ(counts.transparency, 2u);
@@ -111,8 +115,9 @@ TEST(Whitted, RefractionThroughTheCentreIsUnbent) {
 
 TEST(Whitted, MaxDepthZeroTracesOnlyTheCameraRay) {
   RayCounts counts;
-  const Rgb c = pixel(onePixelScene(R"({"diffuse": 0, "reflect": 1})", "", "",
-                                    R"(, "render": {"max_depth": 0})"), &counts);
+  const Rgb c = pixel(
+      onePixelScene(R"({"diffuse": 0, "reflect": 1})", "", "", R"(, "render": {"max_depth": 0})"),
+      &counts);
   EXPECT_EQ(c, Rgb{0.0f});
   EXPECT_EQ(counts.reflection, 0u);
   EXPECT_EQ(counts.camera, 1u);
@@ -121,10 +126,12 @@ TEST(Whitted, MaxDepthZeroTracesOnlyTheCameraRay) {
 TEST(Whitted, LightBranchesBelowTheWeightCutoffAreNotTraced) {
   RayCounts counts;
   pixel(onePixelScene(R"({"diffuse": 0.5, "reflect": 0.01})", "", "",
-                      R"(, "render": {"min_weight": 0.05})"), &counts);
+                      R"(, "render": {"min_weight": 0.05})"),
+        &counts);
   EXPECT_EQ(counts.reflection, 0u);
   pixel(onePixelScene(R"({"diffuse": 0.5, "reflect": 0.1})", "", "",
-                      R"(, "render": {"min_weight": 0.05})"), &counts);
+                      R"(, "render": {"min_weight": 0.05})"),
+        &counts);
   EXPECT_EQ(counts.reflection, 1u);
 }
 
@@ -141,7 +148,8 @@ TEST(Whitted, TotalInternalReflectionTurnsBack) {
       "objects": [
         {{"type": "plane", "point": [0, 1, 0], "normal": [0, 1, 0], "material": {{"diffuse": 0, "transmit": 1, "ior": 1.5}}}},
         {{"type": "plane", "point": [0, -1, 0], "normal": [0, -1, 0], "material": {{"diffuse": 0}}}}
-      ]}})", std::sin(a), std::cos(a));
+      ]}})",
+                       std::sin(a), std::cos(a));
   }(60);
   RayCounts counts;
   const Rgb c = pixel(scene, &counts);

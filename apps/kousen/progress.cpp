@@ -1,9 +1,9 @@
 #include "progress.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cstdio>
-#include <fmt/format.h>
 #include <string>
 
 namespace kousen {
@@ -52,9 +52,9 @@ void ProgressReporter::print(bool final) {
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = int(fraction * kWidth);
-    std::fprintf(stderr, "\r[%s%s] %5.1f%%  elapsed %s  ETA %s%s",
-                 std::string(filled, '#').c_str(), std::string(kWidth - filled, ' ').c_str(),
-                 100 * fraction, clock(elapsed).c_str(), eta.c_str(), final ? "\n" : "");
+    std::fprintf(stderr, "\r[%s%s] %5.1f%%  elapsed %s  ETA %s%s", std::string(filled, '#').c_str(),
+                 std::string(kWidth - filled, ' ').c_str(), 100 * fraction, clock(elapsed).c_str(),
+                 eta.c_str(), final ? "\n" : "");
   } else if (!final) {
     std::fprintf(stderr, "kousen: %.1f%% done, elapsed %s, ETA %s\n", 100 * fraction,
                  clock(elapsed).c_str(), eta.c_str());

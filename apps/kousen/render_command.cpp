@@ -1,9 +1,10 @@
 #include "render_command.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -71,8 +72,9 @@ int runRender(const RenderOptions& o) {
     if (o.maxDepth) s.maxDepth = *o.maxDepth;
     if (o.seed) s.seed = *o.seed;
 
-    const RenderJob job{s.width, s.height, s.spp, s.seed,
-                        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()))};
+    const RenderJob job{
+        s.width, s.height, s.spp, s.seed,
+        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()))};
     const Camera camera = scene.camera.make(s.width, s.height);
     std::unique_ptr<Integrator> integrator;
     if (aov)
@@ -96,7 +98,8 @@ int runRender(const RenderOptions& o) {
     if (!o.statsFile.empty())
       writeTextAtomically(o.statsFile, statsJson(result, job, seconds).dump(2) + "\n");
     if (!o.quiet)
-      std::fprintf(stderr, "kousen: %s: %dx%d, %d spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",
+      std::fprintf(stderr,
+                   "kousen: %s: %dx%d, %d spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",
                    output.c_str(), job.width, job.height, job.spp, job.threads, seconds,
                    double(result.rays.total()) * 1e-6,
                    seconds > 0 ? double(result.rays.total()) / seconds * 1e-6 : 0.0);

@@ -13,9 +13,9 @@ ScreenWindow ScreenWindow::fromFov(float fovDegrees, float aspect) {
 Camera::Camera(const Vec3& eye, const Vec3& view, const Vec3& up, const ScreenWindow& screen,
                int width, int height)
     : eye_(eye), screen_(screen), width_(width), height_(height) {
-  z_ = -normalize(view);            // z' = −V/|V|
-  x_ = normalize(cross(up, z_));    // x' = U×z'/|U×z'|
-  y_ = cross(z_, x_);               // y' = z'×x'
+  z_ = -normalize(view);          // z' = −V/|V|
+  x_ = normalize(cross(up, z_));  // x' = U×z'/|U×z'|
+  y_ = cross(z_, x_);             // y' = z'×x'
 }
 
 Vec3 Camera::direction(float xi, float yi) const {

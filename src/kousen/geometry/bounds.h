@@ -12,8 +12,7 @@ struct Bounds3 {
   void extend(const Vec3& p) { lo = min(lo, p), hi = max(hi, p); }
   bool isBounded() const { return isFinite(lo) && isFinite(hi); }
   bool contains(const Vec3& p) const {
-    return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y &&
-           p.z <= hi.z;
+    return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
   }
 };
 

@@ -20,8 +20,7 @@ std::optional<ShapeHit> Plane::intersect(const Ray& ray) const {
   const float t = num / denom;
   if (!(t > 0 && t < ray.tMax)) return std::nullopt;
   // The signed distance `num` is only known to within the rounding of point − o.
-  if (std::abs(num) <= gamma(4) * dot(abs(normal_), abs(point_) + abs(ray.o)))
-    return std::nullopt;
+  if (std::abs(num) <= gamma(4) * dot(abs(normal_), abs(point_) + abs(ray.o))) return std::nullopt;
   return ShapeHit{t};
 }
 

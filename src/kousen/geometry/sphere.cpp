@@ -47,8 +47,6 @@ SurfaceInteraction Sphere::surface(const Ray& ray, const ShapeHit& hit) const {
   return si;
 }
 
-Bounds3 Sphere::bounds() const {
-  return {center_ - Vec3{radius_}, center_ + Vec3{radius_}};
-}
+Bounds3 Sphere::bounds() const { return {center_ - Vec3{radius_}, center_ + Vec3{radius_}}; }
 
 }  // namespace kousen

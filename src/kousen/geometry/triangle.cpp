@@ -43,8 +43,8 @@ SurfaceInteraction Triangle::surface(const Ray&, const ShapeHit& hit) const {
   si.ng = normalize(cross(p1 - p0, p2 - p0));  // the lecture's face normal V1×V2
   si.ns = si.ng;
   if (!mesh_->normals.empty()) {
-    const Vec3 n = b0 * mesh_->normals[idx[0]] + b1 * mesh_->normals[idx[1]] +
-                   b2 * mesh_->normals[idx[2]];
+    const Vec3 n =
+        b0 * mesh_->normals[idx[0]] + b1 * mesh_->normals[idx[1]] + b2 * mesh_->normals[idx[2]];
     const float len = length(n);
     if (len > 0 && std::isfinite(len)) {
       si.ns = n / len;

@@ -5,6 +5,7 @@
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <fmt/format.h>
 #include <png.h>
 
 #include <algorithm>
@@ -12,7 +13,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fmt/format.h>
 #include <fstream>
 #include <memory>
 
@@ -27,9 +27,18 @@ using FilePtr = std::unique_ptr<FILE, int (*)(FILE*)>;
 
 FilePtr openFile(const std::filesystem::path& path, const char* mode) {
   FilePtr f(std::fopen(path.c_str(), mode), &std::fclose);
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+  if (!f)
+    throw std::runtime_error(
+        fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
   return f;
 }
+
+// libpng reports through callbacks: keep the message for our exception instead of printing it.
+void pngError(png_structp png, png_const_charp message) {
+  *static_cast<std::string*>(png_get_error_ptr(png)) = message;
+  png_longjmp(png, 1);
+}
+void pngWarning(png_structp, png_const_charp) {}
 
 float clamp01(float v) { return std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f); }
 
@@ -42,12 +51,14 @@ void writePng(const Image& image, const std::filesystem::path& path, Encoding en
                                                      : uint8_t(std::lround(clamp01(v) * 255.0f));
     }
   FilePtr f = openFile(path, "wb");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  std::string pngMessage;
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &pngMessage, pngError, pngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) throw std::runtime_error("libpng: out of memory");
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw std::runtime_error(fmt::format("{}: PNG write failed", path.string()));
+    throw std::runtime_error(fmt::format("{}: PNG write failed: {}", path.string(), pngMessage));
   }
   png_init_io(png, f.get());
   png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
@@ -58,19 +69,22 @@ void writePng(const Image& image, const std::filesystem::path& path, Encoding en
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   if (std::fflush(f.get()) != 0)
-    throw std::runtime_error(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
 }
 
 Image readPng(const std::filesystem::path& path) {
   FilePtr f = openFile(path, "rb");
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  std::string pngMessage;
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &pngMessage, pngError, pngWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!info) throw std::runtime_error("libpng: out of memory");
   Image image;
   std::vector<uint8_t> row;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(fmt::format("{}: not a readable PNG", path.string()));
+    throw std::runtime_error(fmt::format("{}: not a readable PNG: {}", path.string(), pngMessage));
   }
   png_init_io(png, f.get());
   png_read_info(png, info);
@@ -84,23 +98,29 @@ Image readPng(const std::filesystem::path& path) {
   for (int y = 0; y < image.height; ++y) {
     png_read_row(png, row.data(), nullptr);
     for (int x = 0; x < image.width; ++x)
-      image.at(x, y) = {decodeSrgb8(row[3 * x]), decodeSrgb8(row[3 * x + 1]), decodeSrgb8(row[3 * x + 2])};
+      image.at(x, y) = {decodeSrgb8(row[3 * x]), decodeSrgb8(row[3 * x + 1]),
+                        decodeSrgb8(row[3 * x + 2])};
   }
   png_destroy_read_struct(&png, &info, nullptr);
   return image;
+}
+
+// Our RGB float pixels as OpenEXR slices; `origin` is where pixel (0, 0) of the data window is.
+Imf::FrameBuffer rgbSlices(char* origin, int width) {
+  const size_t xStride = sizeof(Rgb), yStride = sizeof(Rgb) * size_t(width);
+  Imf::FrameBuffer fb;
+  fb.insert("R", Imf::Slice(Imf::FLOAT, origin, xStride, yStride));
+  fb.insert("G", Imf::Slice(Imf::FLOAT, origin + sizeof(float), xStride, yStride));
+  fb.insert("B", Imf::Slice(Imf::FLOAT, origin + 2 * sizeof(float), xStride, yStride));
+  return fb;
 }
 
 void writeExr(const Image& image, const std::filesystem::path& path) {
   Imf::Header header(image.width, image.height);
   for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
   Imf::OutputFile file(path.c_str(), header);
-  Imf::FrameBuffer fb;
-  char* base = const_cast<char*>(reinterpret_cast<const char*>(image.pixels.data()));
-  const size_t xStride = sizeof(Rgb), yStride = sizeof(Rgb) * image.width;
-  fb.insert("R", Imf::Slice(Imf::FLOAT, base, xStride, yStride));
-  fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xStride, yStride));
-  fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xStride, yStride));
-  file.setFrameBuffer(fb);
+  file.setFrameBuffer(rgbSlices(
+      const_cast<char*>(reinterpret_cast<const char*>(image.pixels.data())), image.width));
   file.writePixels(image.height);
 }
 
@@ -108,14 +128,9 @@ Image readExr(const std::filesystem::path& path) {
   Imf::InputFile file(path.c_str());
   const Imath::Box2i dw = file.header().dataWindow();
   Image image(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
-  char* base = reinterpret_cast<char*>(image.pixels.data()) -
-               (size_t(dw.min.x) + size_t(dw.min.y) * image.width) * sizeof(Rgb);
-  const size_t xStride = sizeof(Rgb), yStride = sizeof(Rgb) * image.width;
-  Imf::FrameBuffer fb;
-  fb.insert("R", Imf::Slice(Imf::FLOAT, base, xStride, yStride));
-  fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xStride, yStride));
-  fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xStride, yStride));
-  file.setFrameBuffer(fb);
+  char* origin = reinterpret_cast<char*>(image.pixels.data()) -
+                 (size_t(dw.min.x) + size_t(dw.min.y) * image.width) * sizeof(Rgb);
+  file.setFrameBuffer(rgbSlices(origin, image.width));
   file.readPixels(dw.min.y, dw.max.y);
   return image;
 }
@@ -126,9 +141,11 @@ void writePfm(const Image& image, const std::filesystem::path& path) {
   std::fprintf(f.get(), "PF\n%d %d\n-1.0\n", image.width, image.height);
   for (int y = image.height - 1; y >= 0; --y)
     if (std::fwrite(&image.at(0, y), sizeof(Rgb), image.width, f.get()) != size_t(image.width))
-      throw std::runtime_error(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
+      throw std::runtime_error(
+          fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
   if (std::fflush(f.get()) != 0)
-    throw std::runtime_error(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
 }
 
 Image readPfm(const std::filesystem::path& path) {
@@ -149,7 +166,8 @@ Image readPfm(const std::filesystem::path& path) {
 
 std::string lowerExtension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -171,8 +189,8 @@ ImageFormat imageFormatFor(const std::filesystem::path& path) {
   if (ext == ".png") return ImageFormat::kPng;
   if (ext == ".exr") return ImageFormat::kExr;
   if (ext == ".pfm") return ImageFormat::kPfm;
-  throw InputError(fmt::format("{}: unknown image format '{}'; use .png, .exr or .pfm",
-                               path.string(), ext));
+  throw InputError(
+      fmt::format("{}: unknown image format '{}'; use .png, .exr or .pfm", path.string(), ext));
 }
 
 void writeImage(const Image& image, const std::filesystem::path& path, Encoding encoding) {
@@ -180,9 +198,15 @@ void writeImage(const Image& image, const std::filesystem::path& path, Encoding 
   try {
     replaceAtomically(path, [&](const std::filesystem::path& tmp) {
       switch (format) {
-        case ImageFormat::kPng: writePng(image, tmp, encoding); break;
-        case ImageFormat::kExr: writeExr(image, tmp); break;
-        case ImageFormat::kPfm: writePfm(image, tmp); break;
+        case ImageFormat::kPng:
+          writePng(image, tmp, encoding);
+          break;
+        case ImageFormat::kExr:
+          writeExr(image, tmp);
+          break;
+        case ImageFormat::kPfm:
+          writePfm(image, tmp);
+          break;
       }
     });
   } catch (const std::exception& e) {
@@ -192,9 +216,12 @@ void writeImage(const Image& image, const std::filesystem::path& path, Encoding 
 
 Image readImage(const std::filesystem::path& path) {
   switch (imageFormatFor(path)) {
-    case ImageFormat::kPng: return readPng(path);
-    case ImageFormat::kExr: return readExr(path);
-    case ImageFormat::kPfm: return readPfm(path);
+    case ImageFormat::kPng:
+      return readPng(path);
+    case ImageFormat::kExr:
+      return readExr(path);
+    case ImageFormat::kPfm:
+      return readPfm(path);
   }
   throw std::logic_error("unreachable");
 }

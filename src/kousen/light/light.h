@@ -8,8 +8,8 @@ namespace kousen {
 // incident intensity (before shadowing).
 struct LightSample {
   Vec3 wi;
-  Vec3 position;     // the light's position; meaningless when atInfinity
-  bool atInfinity;   // directional lights: shadow rays are unbounded
+  Vec3 position;    // the light's position; meaningless when atInfinity
+  bool atInfinity;  // directional lights: shadow rays are unbounded
   Rgb intensity;
 };
 

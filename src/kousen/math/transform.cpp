@@ -98,7 +98,8 @@ Transform Transform::then(const Transform& other) const {
 
 Vec3 Transform::point(const Vec3& p) const {
   Vec3 r;
-  for (int i = 0; i < 3; ++i) r[i] = m_.m[i][0] * p.x + m_.m[i][1] * p.y + m_.m[i][2] * p.z + m_.m[i][3];
+  for (int i = 0; i < 3; ++i)
+    r[i] = m_.m[i][0] * p.x + m_.m[i][1] * p.y + m_.m[i][2] * p.z + m_.m[i][3];
   return r;
 }
 

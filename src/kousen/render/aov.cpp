@@ -20,10 +20,14 @@ Rgb AovIntegrator::li(const Ray& ray, RayCounts& counts) const {
   const auto hit = scene_.aggregate->intersect(ray);
   if (!hit) return Rgb{0.0f};
   switch (aov_) {
-    case Aov::kHitmask: return {1, 0, 0};
-    case Aov::kDepth: return Rgb{hit->shapeHit.t * length(ray.d)};
-    case Aov::kAlbedo: return hit->primitive->material->diffuse;
-    case Aov::kNormal: return hit->surface(ray).ns;
+    case Aov::kHitmask:
+      return {1, 0, 0};
+    case Aov::kDepth:
+      return Rgb{hit->shapeHit.t * length(ray.d)};
+    case Aov::kAlbedo:
+      return hit->primitive->material->diffuse;
+    case Aov::kNormal:
+      return hit->surface(ray).ns;
     case Aov::kUv: {
       const Vec2 uv = hit->surface(ray).uv;
       return {uv.x, uv.y, 0};

@@ -1,9 +1,10 @@
 #include "kousen/render/renderer.h"
 
-#include <mutex>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include <mutex>
 
 #include "kousen/math/hash.h"
 #include "kousen/render/pixel_sampler.h"

@@ -1,8 +1,9 @@
 #include "kousen/scene/json_node.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <vector>
 
@@ -35,12 +36,18 @@ void JsonNode::fail(const std::string& what) const {
 
 std::string JsonNode::typeName() const {
   switch (value_->type()) {
-    case nlohmann::json::value_t::object: return "an object";
-    case nlohmann::json::value_t::array: return "an array";
-    case nlohmann::json::value_t::string: return "a string";
-    case nlohmann::json::value_t::boolean: return "a boolean";
-    case nlohmann::json::value_t::null: return "null";
-    default: return "a number";
+    case nlohmann::json::value_t::object:
+      return "an object";
+    case nlohmann::json::value_t::array:
+      return "an array";
+    case nlohmann::json::value_t::string:
+      return "a string";
+    case nlohmann::json::value_t::boolean:
+      return "a boolean";
+    case nlohmann::json::value_t::null:
+      return "null";
+    default:
+      return "a number";
   }
 }
 
@@ -63,7 +70,8 @@ void JsonNode::allowKeys(std::initializer_list<std::string_view> keys) const {
       if (d < bestDistance) bestDistance = d, best = k;
     }
     std::string allowed;
-    for (std::string_view k : keys) allowed += fmt::format("{}'{}'", allowed.empty() ? "" : ", ", k);
+    for (std::string_view k : keys)
+      allowed += fmt::format("{}'{}'", allowed.empty() ? "" : ", ", k);
     if (bestDistance <= 2)
       JsonNode(value_->at(key), childPath(key), *file_)
           .fail(fmt::format("unknown key '{}' (did you mean '{}'?)", key, best));
@@ -114,22 +122,26 @@ float JsonNode::number() const {
 
 float JsonNode::numberInRange(float lo, float hi, bool loOpen) const {
   const float v = number();
-  if (loOpen ? !(v > lo) : !(v >= lo)) fail(fmt::format("must be {} {}, got {}", loOpen ? ">" : "≥", lo, v));
+  if (loOpen ? !(v > lo) : !(v >= lo))
+    fail(fmt::format("must be {} {}, got {}", loOpen ? ">" : "≥", lo, v));
   if (!(v <= hi)) fail(fmt::format("must be ≤ {}, got {}", hi, v));
   return v;
 }
 
 int JsonNode::integer(int lo, int hi) const {
   if (!value_->is_number_integer())
-    fail(fmt::format("expected an integer, got {}", value_->is_number() ? value_->dump() : typeName()));
+    fail(fmt::format("expected an integer, got {}",
+                     value_->is_number() ? value_->dump() : typeName()));
   const auto v = value_->get<int64_t>();
   if (v < lo || v > hi) fail(fmt::format("must be between {} and {}, got {}", lo, hi, v));
   return int(v);
 }
 
 uint64_t JsonNode::unsignedInteger() const {
-  if (!value_->is_number_integer() || (value_->is_number_integer() && !value_->is_number_unsigned() && value_->get<int64_t>() < 0))
-    fail(fmt::format("expected a non-negative integer, got {}", value_->is_number() ? value_->dump() : typeName()));
+  if (!value_->is_number_integer() ||
+      (value_->is_number_integer() && !value_->is_number_unsigned() && value_->get<int64_t>() < 0))
+    fail(fmt::format("expected a non-negative integer, got {}",
+                     value_->is_number() ? value_->dump() : typeName()));
   return value_->get<uint64_t>();
 }
 
@@ -163,7 +175,8 @@ Rgb JsonNode::colour() const {
   }
   const Rgb c = vec3();
   for (size_t i = 0; i < 3; ++i)
-    if (c[int(i)] < 0) (*this)[i].fail(fmt::format("colour components must be ≥ 0, got {}", c[int(i)]));
+    if (c[int(i)] < 0)
+      (*this)[i].fail(fmt::format("colour components must be ≥ 0, got {}", c[int(i)]));
   return c;
 }
 

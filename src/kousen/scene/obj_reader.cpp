@@ -1,11 +1,12 @@
 #include "kousen/scene/obj_reader.h"
 
+#include <fmt/format.h>
+#include <tiny_obj_loader.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <fstream>
-#include <tiny_obj_loader.h>
 #include <unordered_map>
 
 #include "kousen/scene/error.h"
@@ -49,7 +50,8 @@ ObjMesh readObj(const std::filesystem::path& path) {
 
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   ObjMesh out;
-  if (!reader.Warning().empty()) out.warnings.push_back(fmt::format("{}: {}", name, firstLine(reader.Warning())));
+  if (!reader.Warning().empty())
+    out.warnings.push_back(fmt::format("{}: {}", name, firstLine(reader.Warning())));
   for (const auto& m : reader.GetMaterials()) out.materials.push_back(fromMtl(m));
 
   auto mesh = std::make_shared<TriangleMesh>();
@@ -66,7 +68,8 @@ ObjMesh readObj(const std::filesystem::path& path) {
   };
   struct KeyHash {
     size_t operator()(const Key& k) const {
-      return std::hash<uint64_t>()((uint64_t(uint32_t(k.v)) << 32) ^ (uint64_t(uint32_t(k.n)) << 16) ^ uint32_t(k.t));
+      return std::hash<uint64_t>()((uint64_t(uint32_t(k.v)) << 32) ^
+                                   (uint64_t(uint32_t(k.n)) << 16) ^ uint32_t(k.t));
     }
   };
   std::unordered_map<Key, uint32_t, KeyHash> vertexOf;
@@ -84,11 +87,13 @@ ObjMesh readObj(const std::filesystem::path& path) {
       for (size_t k = 0; k < 3; ++k) {
         const tinyobj::index_t& idx = m.indices[offset + k];
         if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= nv)
-          throw InputError(fmt::format("{}: face {} of '{}' refers to vertex {}, but the file has {}",
-                                       name, f + 1, shape.name, idx.vertex_index + 1, nv));
+          throw InputError(
+              fmt::format("{}: face {} of '{}' refers to vertex {}, but the file has {}", name,
+                          f + 1, shape.name, idx.vertex_index + 1, nv));
         if (idx.normal_index >= 0 && size_t(idx.normal_index) >= nn)
-          throw InputError(fmt::format("{}: face {} of '{}' refers to normal {}, but the file has {}",
-                                       name, f + 1, shape.name, idx.normal_index + 1, nn));
+          throw InputError(
+              fmt::format("{}: face {} of '{}' refers to normal {}, but the file has {}", name,
+                          f + 1, shape.name, idx.normal_index + 1, nn));
         if (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= nt)
           throw InputError(fmt::format("{}: face {} of '{}' refers to uv {}, but the file has {}",
                                        name, f + 1, shape.name, idx.texcoord_index + 1, nt));
@@ -105,11 +110,11 @@ ObjMesh readObj(const std::filesystem::path& path) {
     }
   }
   for (const Key& k : keys) {
-    mesh->positions.push_back({attrib.vertices[3 * k.v], attrib.vertices[3 * k.v + 1],
-                               attrib.vertices[3 * k.v + 2]});
+    mesh->positions.push_back(
+        {attrib.vertices[3 * k.v], attrib.vertices[3 * k.v + 1], attrib.vertices[3 * k.v + 2]});
     if (allHaveNormals)
-      mesh->normals.push_back({attrib.normals[3 * k.n], attrib.normals[3 * k.n + 1],
-                               attrib.normals[3 * k.n + 2]});
+      mesh->normals.push_back(
+          {attrib.normals[3 * k.n], attrib.normals[3 * k.n + 1], attrib.normals[3 * k.n + 2]});
     if (allHaveUvs) mesh->uvs.push_back({attrib.texcoords[2 * k.t], attrib.texcoords[2 * k.t + 1]});
   }
   if (mesh->indices.empty()) throw InputError(fmt::format("{}: contains no triangles", name));

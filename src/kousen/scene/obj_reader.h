@@ -14,7 +14,7 @@ namespace kousen {
 // where position, normal and uv indices all agree.
 struct ObjMesh {
   std::shared_ptr<TriangleMesh> mesh;
-  std::vector<Material> materials;   // from the MTL file, if any
+  std::vector<Material> materials;    // from the MTL file, if any
   std::vector<int> triangleMaterial;  // index into `materials`, or -1 where the file names none
   std::vector<std::string> warnings;
 };

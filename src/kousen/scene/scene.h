@@ -16,7 +16,7 @@ namespace kousen {
 // The camera as the scene file states it; the Camera proper needs the final image size.
 struct CameraSpec {
   Vec3 eye{0, 0, 0}, view{0, 0, -1}, up{0, 1, 0};
-  std::optional<float> fovDegrees;      // vertical field of view
+  std::optional<float> fovDegrees;     // vertical field of view
   std::optional<ScreenWindow> screen;  // the lecture's explicit window (wins over fov)
 
   Camera make(int width, int height) const;

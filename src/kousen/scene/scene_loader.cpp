@@ -1,9 +1,10 @@
 #include "kousen/scene/scene_loader.h"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -30,8 +31,8 @@ class Loader {
       : scene_(scene), baseDir_(std::move(baseDir)), warnings_(warnings) {}
 
   void load(const JsonNode& root) {
-    root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights",
-                    "objects"});
+    root.allowKeys(
+        {"camera", "image", "render", "background", "ambient", "materials", "lights", "objects"});
     readCamera(root["camera"]);
     if (auto n = root.find("image")) readImage(*n);
     if (auto n = root.find("render")) readRender(*n);
@@ -59,7 +60,8 @@ class Loader {
     } else {
       const JsonNode at = n["look_at"];
       c.view = at.vec3() - c.eye;
-      if (!(dot(c.view, c.view) > 0)) at.fail("look_at equals eye: the view direction is undefined");
+      if (!(dot(c.view, c.view) > 0))
+        at.fail("look_at equals eye: the view direction is undefined");
     }
     if (auto u = n.find("up")) {
       c.up = u->nonZeroVec3();
@@ -136,8 +138,10 @@ class Loader {
       auto it = named_.find(name);
       if (it == named_.end()) {
         std::string known;
-        for (const auto& [k, unused] : named_) known += fmt::format("{}'{}'", known.empty() ? "" : ", ", k);
-        n.fail(fmt::format("unknown material '{}' (defined: {})", name, known.empty() ? "none" : known));
+        for (const auto& [k, unused] : named_)
+          known += fmt::format("{}'{}'", known.empty() ? "" : ", ", k);
+        n.fail(fmt::format("unknown material '{}' (defined: {})", name,
+                           known.empty() ? "none" : known));
       }
       return it->second;
     }
@@ -174,8 +178,9 @@ class Loader {
       const JsonNode op = n[i];
       op.expectObject();
       if (op.json().size() != 1)
-        op.fail("each transform step is an object with exactly one of 'scale', 'rotate', "
-                "'translate', 'matrix'");
+        op.fail(
+            "each transform step is an object with exactly one of 'scale', 'rotate', "
+            "'translate', 'matrix'");
       op.allowKeys({"scale", "rotate", "translate", "matrix"});
       if (auto s = op.find("scale")) {
         const Vec3 v = s->json().is_number() ? Vec3{s->number()} : s->vec3();
@@ -218,7 +223,8 @@ class Loader {
     } else if (type == "mesh") {
       readMesh(n);
     } else {
-      n["type"].fail(fmt::format("unknown object type '{}'; available: sphere, plane, triangle, mesh", type));
+      n["type"].fail(
+          fmt::format("unknown object type '{}'; available: sphere, plane, triangle, mesh", type));
     }
   }
 
@@ -341,7 +347,8 @@ Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* war
   if (std::filesystem::is_directory(file, ec))
     throw InputError(fmt::format("{}: is a directory, not a scene file", file.string()));
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot read scene: {}", file.string(), std::strerror(errno)));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot read scene: {}", file.string(), std::strerror(errno)));
   std::stringstream buffer;
   buffer << in.rdbuf();
   std::string text = buffer.str();

@@ -1,10 +1,10 @@
 #include "kousen/util/atomic_file.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fmt/format.h>
 #include <fstream>
 #include <stdexcept>
 
@@ -31,7 +31,8 @@ void writeTextAtomically(const std::filesystem::path& path, const std::string& t
     out << text;
     out.flush();
     if (!out)
-      throw std::runtime_error(fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
+      throw std::runtime_error(
+          fmt::format("{}: cannot write: {}", path.string(), std::strerror(errno)));
   });
 }
 
