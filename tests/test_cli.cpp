@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -22,13 +23,18 @@ struct CliRun {
 };
 
 CliRun kousen(const std::string& args) {
-  const fs::path errFile = fs::temp_directory_path() / "kousen-cli-stderr.txt";
+  // ctest runs tests in parallel processes: each call gets a stderr file of its own.
+  static int calls = 0;
+  const fs::path errFile =
+      fs::temp_directory_path() /
+      ("kousen-cli-stderr-" + std::to_string(::getpid()) + "-" + std::to_string(calls++) + ".txt");
   const std::string cmd =
       std::string(KOUSEN_BINARY) + " " + args + " 2>" + errFile.string() + " >/dev/null </dev/null";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(errFile);
   std::stringstream ss;
   ss << in.rdbuf();
+  fs::remove(errFile);
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
 }
 
