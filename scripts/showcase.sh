@@ -3,6 +3,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
-./scripts/build.sh
+KOUSEN_TARGET=kousen ./scripts/build.sh
 ./build/kousen render scenes/showcase.json -o showcase.png "$@"
 echo "showcase: wrote $(pwd)/showcase.png"

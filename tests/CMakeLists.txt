@@ -14,6 +14,8 @@ add_executable(kousen_tests
   test_scene_errors.cpp
   test_obj.cpp
   test_image.cpp
+  test_scenes.cpp
+  test_bvh.cpp
 )
 target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
 target_compile_definitions(kousen_tests PRIVATE

@@ -23,12 +23,14 @@ struct CameraSpec {
 };
 
 enum class IntegratorKind { kWhitted };
+enum class AcceleratorKind { kBvh, kLinear };
 
 struct RenderSettings {
   int width = 640, height = 480, spp = 1;
   int maxDepth = 8;
   float minWeight = 1e-3f;  // ray-tree branches weighing less are not traced
   IntegratorKind integrator = IntegratorKind::kWhitted;
+  AcceleratorKind accelerator = AcceleratorKind::kBvh;
   uint64_t seed = 0;
 };
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
@@ -45,7 +46,10 @@ class Loader {
     for (size_t i = 0; i < objects.size(); ++i) readObject(objects[i]);
     for (const auto& m : scene_.materials) scene_.hasShadowFilters |= !m->isOpaqueToShadows();
     scene_.primitiveCount = primitives_.size();
-    scene_.aggregate = std::make_unique<LinearAggregate>(std::move(primitives_));
+    if (scene_.settings.accelerator == AcceleratorKind::kBvh)
+      scene_.aggregate = std::make_unique<BvhAggregate>(std::move(primitives_));
+    else
+      scene_.aggregate = std::make_unique<LinearAggregate>(std::move(primitives_));
   }
 
  private:
@@ -91,13 +95,22 @@ class Loader {
   }
 
   void readRender(const JsonNode& n) {
-    n.allowKeys({"integrator", "max_depth", "min_weight", "seed"});
+    n.allowKeys({"integrator", "accelerator", "max_depth", "min_weight", "seed"});
     RenderSettings& s = scene_.settings;
     if (auto v = n.find("integrator")) {
       const std::string name = v->string();
       if (name != "whitted")
         v->fail(fmt::format("unknown integrator '{}'; available: whitted", name));
       s.integrator = IntegratorKind::kWhitted;
+    }
+    if (auto v = n.find("accelerator")) {
+      const std::string name = v->string();
+      if (name == "bvh")
+        s.accelerator = AcceleratorKind::kBvh;
+      else if (name == "linear")
+        s.accelerator = AcceleratorKind::kLinear;
+      else
+        v->fail(fmt::format("unknown accelerator '{}'; available: bvh, linear", name));
     }
     if (auto v = n.find("max_depth")) s.maxDepth = v->integer(0, kMaxDepth);
     if (auto v = n.find("min_weight")) s.minWeight = v->numberInRange(0, 1);

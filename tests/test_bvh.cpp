@@ -1,0 +1,155 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <random>
+
+#include "kousen/accel/bvh.h"
+#include "kousen/accel/linear.h"
+#include "kousen/geometry/plane.h"
+#include "kousen/geometry/sphere.h"
+#include "kousen/geometry/triangle.h"
+#include "kousen/material/material.h"
+#include "kousen/scene/obj_reader.h"
+
+namespace kousen {
+namespace {
+
+// Random spheres and triangles (and a plane) in a box, owned here.
+struct Soup {
+  std::vector<std::unique_ptr<Shape>> shapes;
+  std::vector<Primitive> prims;
+  Material material;
+
+  explicit Soup(int spheres, int triangles, bool plane, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-10, 10), s(0.05f, 1.0f);
+    for (int i = 0; i < spheres; ++i)
+      add(std::make_unique<Sphere>(Vec3{u(rng), u(rng), u(rng)}, s(rng)));
+    auto mesh = std::make_shared<TriangleMesh>();
+    for (int i = 0; i < triangles; ++i) {
+      const Vec3 c{u(rng), u(rng), u(rng)};
+      for (int k = 0; k < 3; ++k)
+        mesh->positions.push_back(c + Vec3{s(rng), s(rng), s(rng)} * 2 - Vec3{1});
+      for (int k = 0; k < 3; ++k) mesh->indices.push_back(uint32_t(3 * i + k));
+    }
+    for (int i = 0; i < triangles; ++i) add(std::make_unique<Triangle>(mesh, uint32_t(i)));
+    if (plane) add(std::make_unique<Plane>(Vec3{0, -12, 0}, Vec3{0.1f, 1, 0}));
+  }
+  void add(std::unique_ptr<Shape> shape) {
+    prims.push_back({shape.get(), &material});
+    shapes.push_back(std::move(shape));
+  }
+};
+
+void expectInvariants(const BvhAggregate& bvh, size_t boundedCount) {
+  const auto& nodes = bvh.nodes();
+  ASSERT_FALSE(nodes.empty());
+  std::vector<int> seen(boundedCount, 0);
+  auto contains = [](const Bounds3& outer, const Bounds3& inner) {
+    return outer.contains(inner.lo) && outer.contains(inner.hi);
+  };
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const auto& n = nodes[i];
+    if (n.count) {
+      for (uint32_t p = n.offset; p < n.offset + n.count; ++p) {
+        ASSERT_LT(p, boundedCount);
+        ++seen[p];
+        EXPECT_TRUE(contains(n.bounds, bvh.bounded()[p].shape->bounds()));
+      }
+    } else {
+      ASSERT_LT(n.offset, nodes.size());
+      EXPECT_TRUE(contains(n.bounds, nodes[i + 1].bounds)) << "node " << i;
+      EXPECT_TRUE(contains(n.bounds, nodes[n.offset].bounds)) << "node " << i;
+    }
+  }
+  for (size_t p = 0; p < boundedCount; ++p) EXPECT_EQ(seen[p], 1) << "primitive " << p;
+}
+
+// BVH and brute force must agree ray by ray: the same nearest t, the same occlusion answer.
+void expectAgreement(const std::vector<Primitive>& prims, uint32_t seed, int rays) {
+  const BvhAggregate bvh(prims);
+  const LinearAggregate linear(prims);
+  Bounds3 box;
+  for (const Primitive& p : prims)
+    if (p.shape->bounds().isBounded())
+      box = {min(box.lo, p.shape->bounds().lo), max(box.hi, p.shape->bounds().hi)};
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-15, 15), unit(0, 1);
+  std::normal_distribution<float> g;
+  int hits = 0;
+  for (int i = 0; i < rays; ++i) {
+    // Half the rays in random directions, half aimed at a random point of the primitives' box.
+    const Vec3 o{u(rng), u(rng), u(rng)};
+    const Vec3 target = box.lo + (box.hi - box.lo) * Vec3{unit(rng), unit(rng), unit(rng)};
+    Ray ray{o, i % 2 ? Vec3{g(rng), g(rng), g(rng)} : target - o};
+    if (i % 4 == 0) ray.tMax = std::abs(u(rng));  // segments, as shadow rays are
+    const auto a = bvh.intersect(ray), b = linear.intersect(ray);
+    ASSERT_EQ(bool(a), bool(b)) << "ray " << i;
+    if (a) {
+      ++hits;
+      EXPECT_EQ(a->shapeHit.t, b->shapeHit.t) << "ray " << i;
+    }
+    EXPECT_EQ(bvh.occluded(ray), linear.occluded(ray)) << "ray " << i;
+  }
+  EXPECT_GT(hits, rays / 20);
+}
+
+TEST(Bvh, InvariantsHoldOnARandomSoup) {
+  const Soup soup(300, 3000, true, 1);
+  const BvhAggregate bvh(soup.prims);
+  EXPECT_EQ(bvh.unbounded().size(), 1u);
+  expectInvariants(bvh, soup.prims.size() - 1);
+  EXPECT_LE(bvh.stats().maxLeafSize, 8u);
+  EXPECT_GT(bvh.stats().sahCost, 0);
+}
+
+TEST(Bvh, AgreesWithBruteForceOnSpheresTrianglesAndPlanes) {
+  const Soup soup(200, 2000, true, 2);
+  expectAgreement(soup.prims, 3, 20000);
+}
+
+TEST(Bvh, CoincidentPrimitivesAndTinyScenes) {
+  Soup same(0, 0, false, 0);
+  for (int i = 0; i < 100; ++i)
+    same.add(std::make_unique<Sphere>(Vec3{1, 2, 3}, 1));  // one centroid
+  const BvhAggregate bvh(same.prims);
+  expectInvariants(bvh, 100);
+  expectAgreement(same.prims, 4, 2000);
+  const Soup one(1, 0, false, 5);
+  expectAgreement(one.prims, 6, 2000);
+  const BvhAggregate empty(std::vector<Primitive>{});
+  EXPECT_FALSE(empty.intersect({{0, 0, 0}, {0, 0, 1}}));
+}
+
+TEST(Bvh, NonFiniteRaysMiss) {
+  const Soup soup(50, 50, false, 7);
+  const BvhAggregate bvh(soup.prims);
+  const float nan = std::nanf(""), inf = kInfinity;
+  for (const Ray& r :
+       {Ray{{nan, 0, 0}, {0, 0, 1}}, Ray{{0, 0, 0}, {inf, 0, 1}}, Ray{{0, 0, 0}, {0, nan, 1}}}) {
+    EXPECT_FALSE(bvh.intersect(r));
+    EXPECT_FALSE(bvh.occluded(r));
+  }
+}
+
+TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
+  const std::filesystem::path file = KOUSEN_SHARED_DIR "/data/meshes/stanford-bunny.obj";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "../shared/data is not present";
+  const ObjMesh obj = readObj(file);
+  obj.mesh->apply(Transform::scale(Vec3{60}));  // the bunny is ~0.15 units; fill the ray box
+  Material m;
+  std::vector<std::unique_ptr<Shape>> shapes;
+  std::vector<Primitive> prims;
+  for (uint32_t t = 0; t < obj.mesh->triangleCount(); ++t) {
+    if (obj.mesh->isDegenerate(t)) continue;
+    shapes.push_back(std::make_unique<Triangle>(obj.mesh, t));
+    prims.push_back({shapes.back().get(), &m});
+  }
+  const BvhAggregate bvh(prims);
+  expectInvariants(bvh, prims.size());
+  expectAgreement(prims, 8, 1500);
+}
+
+}  // namespace
+}  // namespace kousen
