@@ -4,6 +4,7 @@ add_library(kousen_core
   kousen/geometry/triangle.cpp
   kousen/geometry/plane.cpp
   kousen/accel/linear.cpp
+  kousen/accel/bvh_tree.cpp
   kousen/accel/bvh.cpp
   kousen/camera/camera.cpp
   kousen/light/light.cpp

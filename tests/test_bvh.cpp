@@ -43,7 +43,7 @@ struct Soup {
 };
 
 void expectInvariants(const BvhAggregate& bvh, size_t boundedCount) {
-  const auto& nodes = bvh.nodes();
+  const auto& nodes = bvh.tree().nodes();
   ASSERT_FALSE(nodes.empty());
   std::vector<int> seen(boundedCount, 0);
   auto contains = [](const Bounds3& outer, const Bounds3& inner) {
@@ -100,8 +100,8 @@ TEST(Bvh, InvariantsHoldOnARandomSoup) {
   const BvhAggregate bvh(soup.prims);
   EXPECT_EQ(bvh.unbounded().size(), 1u);
   expectInvariants(bvh, soup.prims.size() - 1);
-  EXPECT_LE(bvh.stats().maxLeafSize, 8u);
-  EXPECT_GT(bvh.stats().sahCost, 0);
+  EXPECT_LE(bvh.tree().stats().maxLeafSize, 8u);
+  EXPECT_GT(bvh.tree().stats().sahCost, 0);
 }
 
 TEST(Bvh, AgreesWithBruteForceOnSpheresTrianglesAndPlanes) {

@@ -1,0 +1,124 @@
+#include "kousen/accel/bvh_tree.h"
+
+#include <algorithm>
+#include <array>
+
+namespace kousen {
+
+namespace {
+
+constexpr int kBins = 16;
+constexpr size_t kMaxLeaf = 8;
+constexpr float kTraversalCost = 1.0f;  // relative to one item test
+// Below this depth SAH splits as it likes; deeper, splits are by count (depth then grows only
+// by log2 of what is left), so the traversal stack can never overflow.
+constexpr size_t kMaxSahDepth = 64;
+
+float area(const Bounds3& b) {
+  if (b.lo.x > b.hi.x) return 0;
+  const Vec3 d = b.hi - b.lo;
+  return 2 * (d.x * d.y + d.y * d.z + d.z * d.x);
+}
+
+Bounds3 merge(const Bounds3& a, const Bounds3& b) { return {min(a.lo, b.lo), max(a.hi, b.hi)}; }
+
+}  // namespace
+
+struct BvhTree::Item {
+  Bounds3 bounds;
+  Vec3 centroid;
+  uint32_t index;
+};
+
+BvhTree::BvhTree(const std::vector<Bounds3>& boxes) {
+  if (boxes.empty()) return;
+  std::vector<Item> items;
+  items.reserve(boxes.size());
+  for (uint32_t i = 0; i < boxes.size(); ++i)
+    items.push_back({boxes[i], (boxes[i].lo + boxes[i].hi) * 0.5f, i});
+  nodes_.reserve(2 * items.size());
+  build(items, 0, items.size(), 1);
+  order_.reserve(items.size());
+  for (const Item& it : items) order_.push_back(it.index);
+  const float rootArea = area(nodes_[0].bounds);
+  for (const Node& n : nodes_) {
+    const double rel = rootArea > 0 ? area(n.bounds) / rootArea : 1;
+    stats_.sahCost += rel * (n.count ? n.count : kTraversalCost);
+  }
+}
+
+uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size_t depth) {
+  stats_.depth = std::max(stats_.depth, depth);
+  const uint32_t nodeIndex = uint32_t(nodes_.size());
+  nodes_.push_back({});
+  Bounds3 bounds, centroids;
+  for (size_t i = begin; i < end; ++i) {
+    bounds = merge(bounds, items[i].bounds);
+    centroids.extend(items[i].centroid);
+  }
+  const size_t n = end - begin;
+  auto makeLeaf = [&] {
+    nodes_[nodeIndex] = {bounds, uint32_t(begin), uint16_t(n), 0};
+    ++stats_.leaves;
+    stats_.maxLeafSize = std::max(stats_.maxLeafSize, n);
+    return nodeIndex;
+  };
+  if (n == 1) return makeLeaf();
+
+  // Binned SAH over the centroid bounds on every axis.
+  int bestAxis = -1, bestSplit = 0;
+  float bestCost = kInfinity;
+  const Vec3 extent = centroids.hi - centroids.lo;
+  auto binOf = [&](const Item& it, int axis) {
+    return std::min(kBins - 1,
+                    int((it.centroid[axis] - centroids.lo[axis]) * (kBins / extent[axis])));
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(extent[axis] > 0)) continue;
+    std::array<Bounds3, kBins> binBounds;
+    std::array<size_t, kBins> binCount{};
+    for (size_t i = begin; i < end; ++i) {
+      const int b = binOf(items[i], axis);
+      binBounds[b] = merge(binBounds[b], items[i].bounds);
+      ++binCount[b];
+    }
+    std::array<float, kBins - 1> leftCost;
+    Bounds3 acc;
+    size_t count = 0;
+    for (int b = 0; b < kBins - 1; ++b) {
+      acc = merge(acc, binBounds[b]);
+      count += binCount[b];
+      leftCost[b] = area(acc) * float(count);
+    }
+    acc = {};
+    count = 0;
+    for (int b = kBins - 1; b > 0; --b) {
+      acc = merge(acc, binBounds[b]);
+      count += binCount[b];
+      const float cost = leftCost[b - 1] + area(acc) * float(count);
+      if (cost < bestCost) bestCost = cost, bestAxis = axis, bestSplit = b;
+    }
+  }
+
+  size_t mid;
+  if (bestAxis < 0 || depth >= kMaxSahDepth) {  // no SAH split (all centroids equal), or too deep
+    if (n <= kMaxLeaf) return makeLeaf();
+    bestAxis = bestAxis < 0 ? 0 : bestAxis;
+    mid = begin + n / 2;
+    std::nth_element(
+        items.begin() + begin, items.begin() + mid, items.begin() + end,
+        [&](const Item& a, const Item& b) { return a.centroid[bestAxis] < b.centroid[bestAxis]; });
+  } else {
+    const float splitCost = kTraversalCost + bestCost / std::max(area(bounds), 1e-30f);
+    if (n <= kMaxLeaf && float(n) <= splitCost) return makeLeaf();
+    auto it = std::partition(items.begin() + begin, items.begin() + end,
+                             [&](const Item& item) { return binOf(item, bestAxis) < bestSplit; });
+    mid = size_t(it - items.begin());
+  }
+  build(items, begin, mid, depth + 1);
+  const uint32_t second = build(items, mid, end, depth + 1);
+  nodes_[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
+  return nodeIndex;
+}
+
+}  // namespace kousen

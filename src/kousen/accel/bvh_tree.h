@@ -1,0 +1,96 @@
+#pragma once
+// A binary bounding volume hierarchy over boxes, independent of what the boxes hold: the
+// scene's BvhAggregate puts primitives in it, a metaball group its balls. Built top-down with a
+// binned surface area heuristic; traversed front to back.
+
+#include <cstdint>
+#include <vector>
+
+#include "kousen/geometry/bounds.h"
+#include "kousen/math/float_bits.h"
+
+namespace kousen {
+
+class BvhTree {
+ public:
+  struct Node {
+    Bounds3 bounds;
+    uint32_t offset;  // leaf: first slot in order(); interior: index of the second child
+    uint16_t count;   // leaf: number of items; 0 for an interior node
+    uint8_t axis;     // interior: the split axis, for front-to-back order
+  };
+
+  struct Stats {
+    size_t leaves = 0, maxLeafSize = 0, depth = 0;
+    double sahCost = 0;  // expected cost of a ray through the root, in item tests
+  };
+
+  BvhTree() = default;
+  explicit BvhTree(const std::vector<Bounds3>& boxes);
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  // Leaves refer to slots of this array, which holds indices into the boxes given to the build.
+  const std::vector<uint32_t>& order() const { return order_; }
+  const Stats& stats() const { return stats_; }
+
+  // Calls visit(slot) for every item in every leaf whose box the ray enters before tMax, nearer
+  // subtrees first. `tMax` may shrink while visiting (closest-hit search); subtrees beyond it are
+  // skipped. visit returns true to stop the traversal at once (any-hit search).
+  template <class Visit>
+  void traverse(const Ray& ray, const float& tMax, Visit&& visit) const;
+
+ private:
+  struct Item;
+  uint32_t build(std::vector<Item>& items, size_t begin, size_t end, size_t depth);
+
+  std::vector<Node> nodes_;
+  std::vector<uint32_t> order_;
+  Stats stats_;
+};
+
+// Slab test: the entry distance if the ray crosses the box before tMax, else +inf. The exit is
+// widened by the slab distances' rounding error so that hits on box faces are never lost.
+inline float enterBox(const Bounds3& b, const Vec3& o, const Vec3& invD, float tMax) {
+  const Vec3 t0 = (b.lo - o) * invD, t1 = (b.hi - o) * invD;
+  const Vec3 tNear = min(t0, t1), tFar = max(t0, t1);
+  const float enter = std::max(std::max(tNear.x, tNear.y), std::max(tNear.z, 0.0f));
+  const float exit =
+      std::min(std::min(tFar.x, tFar.y), std::min(tFar.z, tMax)) * (1 + 2 * gamma(3));
+  return enter <= exit ? enter : kInfinity;
+}
+
+template <class Visit>
+void BvhTree::traverse(const Ray& ray, const float& tMax, Visit&& visit) const {
+  if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return;
+  const Vec3 invD{1 / ray.d.x, 1 / ray.d.y, 1 / ray.d.z};
+  const bool negative[3] = {ray.d.x < 0, ray.d.y < 0, ray.d.z < 0};
+  constexpr int kStackSize = 128;  // the build bounds the depth (see bvh_tree.cpp)
+  uint32_t stack[kStackSize];
+  int top = 0;
+  uint32_t node = 0;
+  if (enterBox(nodes_[0].bounds, ray.o, invD, tMax) == kInfinity) return;
+  while (true) {
+    const Node& n = nodes_[node];
+    if (n.count) {
+      for (uint32_t slot = n.offset; slot < n.offset + n.count; ++slot)
+        if (visit(slot)) return;
+    } else {
+      uint32_t first = node + 1, second = n.offset;
+      if (negative[n.axis]) std::swap(first, second);
+      const bool hitFirst = enterBox(nodes_[first].bounds, ray.o, invD, tMax) != kInfinity;
+      const bool hitSecond = enterBox(nodes_[second].bounds, ray.o, invD, tMax) != kInfinity;
+      if (hitFirst || hitSecond) {
+        if (hitFirst && hitSecond) stack[top++] = second;
+        node = hitFirst ? first : second;
+        continue;
+      }
+    }
+    // Pop until a node still in front of the closest hit so far.
+    do {
+      if (top == 0) return;
+      node = stack[--top];
+    } while (enterBox(nodes_[node].bounds, ray.o, invD, tMax) == kInfinity);
+  }
+}
+
+}  // namespace kousen
