@@ -133,6 +133,33 @@ TEST(Bvh, NonFiniteRaysMiss) {
   }
 }
 
+TEST(Bvh, RayInAFacePlaneOfABoxStillFindsItsHit) {
+  // Each triangle has an edge in a face plane of its box; a ray in that plane (one direction
+  // component 0, origin on the face) gives 0·∞ = NaN in the slab test, yet hits the edge.
+  struct Case {
+    std::vector<Vec3> corners;
+    Ray ray;
+  };
+  const Case cases[] = {
+      {{{0, 0, 0}, {0, 1, 0}, {1, 0, 1}}, {{0, 0.5f, -1}, {0, 0, 1}}},  // plane x = 0
+      {{{0, 0, 0}, {1, 0, 0}, {0, 1, 1}}, {{0.5f, -1, 0}, {0, 1, 0}}},  // plane z = 0
+      {{{0, 1, 0}, {1, 1, 0}, {0, 0, 1}}, {{0.5f, 1, -1}, {0, 0, 1}}},  // plane y = 1 (high face)
+  };
+  for (const Case& c : cases) {
+    Soup soup(0, 0, false, 0);
+    auto mesh = std::make_shared<TriangleMesh>();
+    mesh->positions = c.corners;
+    mesh->indices = {0, 1, 2};
+    soup.add(std::make_unique<Triangle>(mesh, 0));
+    const BvhAggregate bvh(soup.prims);
+    ASSERT_TRUE(LinearAggregate(soup.prims).intersect(c.ray));
+    const auto hit = bvh.intersect(c.ray);
+    ASSERT_TRUE(hit);
+    EXPECT_FLOAT_EQ(hit->shapeHit.t, 1.0f);
+    EXPECT_TRUE(bvh.occluded(c.ray));
+  }
+}
+
 TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
   const std::filesystem::path file = KOUSEN_SHARED_DIR "/data/meshes/stanford-bunny.obj";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "../shared/data is not present";

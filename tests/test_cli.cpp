@@ -110,15 +110,44 @@ TEST(Cli, StatsJsonAndSummaryLine) {
 }
 
 TEST(Cli, CommandLineOverridesTheScene) {
-  const fs::path a = temp("kousen-cli-a.pfm"), b = temp("kousen-cli-b.pfm");
-  ASSERT_EQ(kousen("render " + kScene + " -q --width 16 --height 8 --max-depth 0 -o " + a.string())
-                .status,
-            0);
-  EXPECT_EQ(readImage(a).width, 16);
-  EXPECT_EQ(readImage(a).height, 8);
-  ASSERT_EQ(
-      kousen("render " + kScene + " -q --width 16 --height 8 --threads 1 -o " + b.string()).status,
-      0);
+  const std::string scene = std::string(KOUSEN_SOURCE_DIR) + "/scenes/lecture/05-reflection.json";
+  auto run = [&](const std::string& args) {
+    const fs::path img = temp("kousen-cli-override.pfm"), stats = temp("kousen-cli-override.json");
+    const CliRun r = kousen("render " + scene + " -q --width 16 --height 8 " + args + " -o " +
+                            img.string() + " --stats " + stats.string());
+    EXPECT_EQ(r.status, 0) << r.err;
+    return std::pair{readImage(img), nlohmann::json::parse(std::ifstream(stats))};
+  };
+  const auto [base, baseStats] = run("--spp 2 --seed 1");
+  EXPECT_EQ(base.width, 16);
+  EXPECT_EQ(base.height, 8);
+  EXPECT_EQ(baseStats["spp"], 2);
+  EXPECT_EQ(baseStats["rays"]["camera"], 16 * 8 * 2);
+  EXPECT_GT(baseStats["rays"]["reflection"], 0);
+  const auto [flat, flatStats] = run("--spp 2 --seed 1 --max-depth 0");
+  EXPECT_EQ(flatStats["rays"]["reflection"], 0);  // the mirror is not followed
+  EXPECT_FALSE(flat.pixels == base.pixels);
+  const auto [reseeded, reseededStats] = run("--spp 2 --seed 2");
+  EXPECT_EQ(reseededStats["seed"], 2);
+  EXPECT_FALSE(reseeded.pixels == base.pixels);  // other jitter
+  const auto [again, againStats] = run("--spp 2 --seed 1 --threads 1");
+  EXPECT_TRUE(again.pixels == base.pixels);  // same seed, any thread count: same image
+}
+
+TEST(Cli, ExponentialRayTreeIsCutAndReported) {
+  // Glass that also mirrors perfectly, inside a mirror ball, depth 1000, no weight cutoff:
+  // 2^1000 branches unless the per-camera-ray budget stops it.
+  const fs::path scene = temp("kousen-cli-tree.json"), stats = temp("kousen-cli-tree-stats.json");
+  std::ofstream(scene)
+      << R"({"camera": {"eye": [0,0,5], "look_at": [0,0,0]}, "image": {"width": 4, "height": 4},
+    "render": {"max_depth": 1000, "min_weight": 0}, "background": 1,
+    "objects": [{"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"diffuse": 0, "reflect": 1, "transmit": 1, "ior": 1.5}},
+                {"type": "sphere", "center": [0,0,0], "radius": 10, "material": {"diffuse": 0, "reflect": 1}}]})";
+  const CliRun r = kousen("render " + scene.string() + " -o " +
+                          temp("kousen-cli-tree.pfm").string() + " --stats " + stats.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("ray-tree budget"), std::string::npos) << r.err;
+  EXPECT_GT(nlohmann::json::parse(std::ifstream(stats))["truncated_ray_trees"], 0);
 }
 
 }  // namespace

@@ -28,6 +28,22 @@ TEST(ObjReader, QuadIsFannedIntoTwoTrianglesWithSharedVertices) {
   EXPECT_EQ(obj.triangleMaterial, (std::vector<int>{-1, -1}));
 }
 
+TEST(ObjReader, PolygonsAreFannedFromTheirFirstVertex) {
+  const ObjMesh obj = readObj(
+      writeTemp("pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 3 0\nv -1 1 0\nf 1 2 3 4 5\n"));
+  ASSERT_EQ(obj.mesh->triangleCount(), 3u);
+  for (size_t t = 0; t < 3; ++t) EXPECT_EQ(obj.mesh->indices[3 * t], obj.mesh->indices[0]);
+}
+
+TEST(ObjReader, MirroringTransformKeepsFaceNormalsOutward) {
+  ObjMesh obj = readObj(writeTemp("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));  // +z
+  obj.mesh->apply(Transform::scale({1, 1, -1}));  // mirrored: the outside is now −z
+  Triangle tri(obj.mesh, 0);
+  const Ray ray{{0.2f, 0.2f, -1}, {0, 0, 1}};
+  const auto si = tri.surface(ray, *tri.intersect(ray));
+  EXPECT_NEAR(si.ng.z, -1, 1e-6);
+}
+
 TEST(ObjReader, NegativeIndicesCountFromTheEnd) {
   const ObjMesh obj = readObj(writeTemp("neg.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n"));
   ASSERT_EQ(obj.mesh->triangleCount(), 1u);

@@ -32,6 +32,9 @@ TEST(Refraction, ObeysSnellsLawOnRandomDirections) {
     EXPECT_NEAR(n1 * sin1, n2 * length(cross(*d2, n)), 2e-4);  // n1 sin θ1 = n2 sin θ2
     EXPECT_NEAR(dot(*d2, cross(d, n)), 0, 1e-4);               // in the plane of incidence
     EXPECT_LT(dot(*d2, n), 0);                                 // through the surface
+    if (sin1 > 1e-3f) {  // and on across the normal, not mirrored about it
+      EXPECT_GT(dot(*d2 - dot(*d2, n) * n, d - dot(d, n) * n), 0);
+    }
   }
   EXPECT_GT(refracted, 5000);
 }

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "kousen/render/aov.h"
 #include "test_util.h"
 
 namespace kousen {
@@ -53,22 +54,25 @@ TEST_P(ScaleInvariance, ScaledSceneRendersLikeTheOriginal) {
 INSTANTIATE_TEST_SUITE_P(Scales, ScaleInvariance, ::testing::Values(1e-3, 1e4));
 
 TEST(SelfIntersection, NoAcneOnALitSphereAtAnyScale) {
-  // Every visible point of a sphere lit head-on (and not shadowed by anything else) must get
-  // its full diffuse light: a self-shadowed sample would drop to ambient.
+  // A sphere lit head-on by a directional light, nothing else in the scene: every visible
+  // point must get exactly k_d·(N·L). A self-shadowed sample would drop to black.
   for (double s : {1e-3, 1.0, 1e4}) {
     const Scene scene = test::sceneFromJson(fmt::format(R"({{
       "camera": {{"eye": [0, 0, {0}], "view": [0, 0, -1], "fov": 30}},
-      "image": {{"width": 64, "height": 64}},
+      "image": {{"width": 64, "height": 64}}, "background": [0, 0, 7],
       "lights": [{{"type": "directional", "direction": [0, 0, -1], "intensity": 1}}],
       "objects": [{{"type": "sphere", "center": [{1}, {2}, 0], "radius": {3}, "material": {{"diffuse": 1}}}}]
     }})",
                                                         10 * s, 0.1 * s, -0.2 * s, 2 * s));
-    const Image img = test::renderWhitted(scene).image;
+    const Image colour = test::renderWhitted(scene).image;
+    AovIntegrator normals(scene, Aov::kNormal);
+    const Image n = render(scene.camera.make(64, 64), normals, {64, 64, 1, 0, 1}).image;
     int lit = 0;
-    for (const Rgb& p : img.pixels) {
-      if (p == Rgb{0.0f}) continue;  // background
+    for (size_t i = 0; i < colour.pixels.size(); ++i) {
+      if (colour.pixels[i] == Rgb(0, 0, 7)) continue;  // background
       ++lit;
-      EXPECT_GT(p.x, 0.0f) << "self-shadowed pixel at scale " << s;
+      EXPECT_NEAR(colour.pixels[i].x, std::max(0.0f, n.pixels[i].z), 1e-5f)
+          << "pixel " << i << " at scale " << s;
     }
     EXPECT_GT(lit, 500);
   }

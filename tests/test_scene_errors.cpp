@@ -126,6 +126,47 @@ TEST(SceneErrors, UnknownTypes) {
               "render.integrator", "unknown integrator");
 }
 
+TEST(SceneErrors, CameraWindowAndFov) {
+  expectError(
+      scene(
+          R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "screen": {"left": -1, "right": 1, "bottom": 1, "top": 1, "distance": 1}})"),
+      "camera.screen.top", "greater than bottom");
+  expectError(
+      scene(
+          R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "screen": {"left": -1, "right": 1, "bottom": -1, "top": 1, "distance": 0}})"),
+      "camera.screen.distance", "must be > 0");
+  expectError(
+      scene(
+          R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "fov": 40, "screen": {"left": -1, "right": 1, "bottom": -1, "top": 1, "distance": 1}})"),
+      "camera", "at most one of 'fov' and 'screen'");
+  expectError(scene(R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "fov": 180})"),
+              "camera.fov", "must be ≤ 179.9");
+  expectError(scene(R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "fov": 0})"), "camera.fov",
+              "must be > 0");
+}
+
+TEST(SceneErrors, NumbersTooLargeForJsonOrForFloats) {
+  expectError(scene(kCamera,
+                    R"({"type": "sphere", "center": [0, 1e400, 0], "radius": 1, "material": "m"})"),
+              "test.json", "number overflow");
+  expectError(
+      scene(kCamera, R"({"type": "sphere", "center": [0, 0, 0], "radius": 1e19, "material": "m"})"),
+      "objects[0].radius", "at most 1e18");
+}
+
+TEST(SceneErrors, CoefficientsAboveOne) {
+  expectError(
+      scene(
+          kCamera,
+          R"({"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"transparency": 1.5}})"),
+      "objects[0].material.transparency", "must be ≤ 1");
+  expectError(
+      scene(
+          kCamera,
+          R"({"type": "sphere", "center": [0,0,0], "radius": 1, "material": {"reflect": [0, 2, 0]}})"),
+      "objects[0].material.reflect[1]", "between 0 and 1");
+}
+
 TEST(SceneErrors, DegenerateTriangle) {
   expectError(
       scene(kCamera,
@@ -140,10 +181,29 @@ TEST(SceneErrors, MissingOrUnreadableMeshFile) {
               "not an OBJ file");
   expectError(scene(kCamera, R"({"type": "mesh", "file": "scenes.obj"})"), "objects[0].file",
               "cannot read mesh");
+  const auto dir = std::filesystem::temp_directory_path() / "kousen-dir.obj";
+  std::filesystem::create_directories(dir);
+  expectError(scene(kCamera, R"({"type": "mesh", "file": ")" + dir.string() + R"("})"),
+              "objects[0].file", "is a directory");
+  const auto bad = std::filesystem::temp_directory_path() / "kousen-bad-index.obj";
+  std::ofstream(bad) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n";
+  expectError(scene(kCamera, R"({"type": "mesh", "file": ")" + bad.string() + R"("})"),
+              "objects[0].file", "refers to vertex 4, but the file has 3");
+  const auto mtl = std::filesystem::temp_directory_path() / "kousen-bad-mtl.mtl";
+  std::ofstream(mtl) << "newmtl x\nKd -1 0 0\n";
+  const auto withMtl = std::filesystem::temp_directory_path() / "kousen-bad-mtl.obj";
+  std::ofstream(withMtl)
+      << "mtllib kousen-bad-mtl.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl x\nf 1 2 3\n";
+  expectError(scene(kCamera, R"({"type": "mesh", "file": ")" + withMtl.string() + R"("})"),
+              "objects[0].file", "material 'x': Kd must be");
 }
 
 TEST(SceneErrors, OutOfRangeSettings) {
   expectError(scene(kCamera, kSphere, R"(, "image": {"spp": 0})"), "image.spp", "between 1 and");
+  expectError(scene(kCamera, kSphere, R"(, "image": {"width": 0})"), "image.width",
+              "between 1 and");
+  expectError(scene(kCamera, kSphere, R"(, "image": {"height": 40000})"), "image.height",
+              "between 1 and");
   expectError(scene(kCamera, kSphere, R"(, "render": {"max_depth": -1})"), "render.max_depth",
               "between 0 and");
   expectError(scene(kCamera, kSphere, R"(, "ambient": [-0.1, 0, 0])"), "ambient[0]", "must be ≥ 0");
@@ -158,6 +218,14 @@ TEST(SceneErrors, BadTransforms) {
       scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",
                                  "transform": [{"shear": 1}]})"),
       "objects[0].transform[0].shear", "unknown key");
+  expectError(
+      scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",
+                                 "transform": [{"matrix": [[1,0,0,0],[0,1,0,0],[0,0,0,0],[0,0,0,1]]}]})"),
+      "objects[0].transform[0].matrix", "singular");
+  expectError(
+      scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",
+                                 "transform": [{"matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0.5,0,1]]}]})"),
+      "objects[0].transform[0].matrix[3]", "bottom row");
 }
 
 TEST(SceneErrors, MissingSceneFileAndDirectory) {

@@ -44,6 +44,7 @@ nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double sec
             {"refraction", r.rays.refraction},
             {"transparency", r.rays.transparency},
             {"total", r.rays.total()}}},
+          {"truncated_ray_trees", r.rays.truncatedTrees},
           {"mrays_per_s", seconds > 0 ? double(r.rays.total()) / seconds * 1e-6 : 0.0},
           {"width", job.width},
           {"height", job.height},
@@ -97,6 +98,11 @@ int runRender(const RenderOptions& o) {
                aov && aovIsData(*aov) ? Encoding::kData : Encoding::kColour);
     if (!o.statsFile.empty())
       writeTextAtomically(o.statsFile, statsJson(result, job, seconds).dump(2) + "\n");
+    if (result.rays.truncatedTrees)
+      std::fprintf(stderr,
+                   "kousen: warning: %llu camera rays reached the ray-tree budget of %d branches "
+                   "(lower max_depth or raise min_weight)\n",
+                   (unsigned long long)result.rays.truncatedTrees, WhittedIntegrator::kTreeBudget);
     if (!o.quiet)
       std::fprintf(stderr,
                    "kousen: %s: %dx%d, %d spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",

@@ -49,13 +49,18 @@ class BvhTree {
 };
 
 // Slab test: the entry distance if the ray crosses the box before tMax, else +inf. The exit is
-// widened by the slab distances' rounding error so that hits on box faces are never lost.
+// widened by the slab distances' rounding error so that hits on box faces are never lost. The
+// comparisons are written so that a NaN slab distance (0·∞: a ray lying in a face's plane)
+// leaves the interval as it is instead of rejecting the box.
 inline float enterBox(const Bounds3& b, const Vec3& o, const Vec3& invD, float tMax) {
-  const Vec3 t0 = (b.lo - o) * invD, t1 = (b.hi - o) * invD;
-  const Vec3 tNear = min(t0, t1), tFar = max(t0, t1);
-  const float enter = std::max(std::max(tNear.x, tNear.y), std::max(tNear.z, 0.0f));
-  const float exit =
-      std::min(std::min(tFar.x, tFar.y), std::min(tFar.z, tMax)) * (1 + 2 * gamma(3));
+  float enter = 0, exit = tMax;
+  for (int a = 0; a < 3; ++a) {
+    float t0 = (b.lo[a] - o[a]) * invD[a], t1 = (b.hi[a] - o[a]) * invD[a];
+    if (t0 > t1) std::swap(t0, t1);
+    t1 *= 1 + 2 * gamma(3);
+    enter = t0 > enter ? t0 : enter;
+    exit = t1 < exit ? t1 : exit;
+  }
   return enter <= exit ? enter : kInfinity;
 }
 

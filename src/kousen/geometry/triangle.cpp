@@ -64,6 +64,10 @@ void TriangleMesh::apply(const Transform& toWorld) {
   if (toWorld.isIdentity()) return;
   for (Vec3& p : positions) p = toWorld.point(p);
   for (Vec3& n : normals) n = toWorld.normal(n);
+  // A mirror image turns counter-clockwise into clockwise: swap two corners so that the face
+  // normal V1×V2 keeps pointing out.
+  if (toWorld.swapsHandedness())
+    for (size_t t = 0; t < triangleCount(); ++t) std::swap(indices[3 * t + 1], indices[3 * t + 2]);
 }
 
 bool TriangleMesh::isDegenerate(size_t t) const {

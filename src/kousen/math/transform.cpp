@@ -115,6 +115,14 @@ Vec3 Transform::normal(const Vec3& n) const {
   return r;
 }
 
+bool Transform::swapsHandedness() const {
+  const auto& a = m_.m;
+  const double det = double(a[0][0]) * (double(a[1][1]) * a[2][2] - double(a[1][2]) * a[2][1]) -
+                     double(a[0][1]) * (double(a[1][0]) * a[2][2] - double(a[1][2]) * a[2][0]) +
+                     double(a[0][2]) * (double(a[1][0]) * a[2][1] - double(a[1][1]) * a[2][0]);
+  return det < 0;
+}
+
 bool Transform::isIdentity() const {
   const Matrix4 id = Matrix4::identity();
   return m_.m == id.m;

@@ -34,6 +34,8 @@ class Transform {
   Vec3 vector(const Vec3& v) const;
   Vec3 normal(const Vec3& n) const;  // not normalized
   bool isIdentity() const;
+  // Whether the transform mirrors space (negative determinant): triangle winding then flips.
+  bool swapsHandedness() const;
 
  private:
   Matrix4 m_, inv_;

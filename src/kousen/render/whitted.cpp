@@ -14,7 +14,10 @@ constexpr int kMaxShadowCrossings = 64;
 
 Rgb WhittedIntegrator::li(const Ray& cameraRay, RayCounts& counts) const {
   ++counts.camera;
-  return trace(cameraRay, 0, Rgb{1.0f}, counts);
+  Tree tree;
+  const Rgb c = trace(cameraRay, 0, Rgb{1.0f}, tree, counts);
+  counts.truncatedTrees += tree.truncated;
+  return c;
 }
 
 Rgb WhittedIntegrator::transmittance(Ray ray, const Vec3* lightPosition, RayCounts& counts) const {
@@ -58,7 +61,7 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
   return (Rgb{1.0f} - m.transparency) * (m.ambient * scene_.ambient + diffuse) + specular;
 }
 
-Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight,
+Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree,
                              RayCounts& counts) const {
   const auto hit = scene_.aggregate->intersect(ray);
   if (!hit) return scene_.background;
@@ -75,8 +78,13 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight,
   auto branch = [&](const Rgb& k, const Vec3& dir, uint64_t& counter) {
     const Rgb w = weight * k;
     if (maxComponent(w) < cutoff || maxComponent(w) <= 0) return;
+    if (tree.budget <= 0) {
+      tree.truncated = true;
+      return;
+    }
+    --tree.budget;
     ++counter;
-    colour += k * trace(spawnRay(si, dir), depth + 1, w, counts);
+    colour += k * trace(spawnRay(si, dir), depth + 1, w, tree, counts);
   };
   branch(m.reflect, reflect(d, n), counts.reflection);
   branch(m.transparency, d, counts.transparency);  // the view ray's extension, unbent

@@ -13,6 +13,11 @@ struct SurfaceInteraction;
 // the way to it) drops below the scene's min_weight. Formulas: docs/scene-format.md.
 class WhittedIntegrator final : public Integrator {
  public:
+  // Secondary rays one camera ray may spawn. Weights of 1 (perfect glass that also mirrors)
+  // never fall below min_weight, and such a tree doubles at every level: this keeps a deep
+  // max_depth from hanging the render. Reaching it is counted and reported.
+  static constexpr int kTreeBudget = 1 << 14;
+
   explicit WhittedIntegrator(const Scene& scene) : scene_(scene) {}
   Rgb li(const Ray& cameraRay, RayCounts& counts) const override;
 
@@ -21,7 +26,11 @@ class WhittedIntegrator final : public Integrator {
   Rgb transmittance(Ray shadowRay, const Vec3* lightPosition, RayCounts& counts) const;
 
  private:
-  Rgb trace(const Ray& ray, int depth, const Rgb& weight, RayCounts& counts) const;
+  struct Tree {
+    int budget = kTreeBudget;
+    bool truncated = false;
+  };
+  Rgb trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree, RayCounts& counts) const;
   Rgb localShading(const SurfaceInteraction& si, const Material& m, const Vec3& n,
                    const Vec3& toEye, RayCounts& counts) const;
 

@@ -115,8 +115,8 @@ JsonNode JsonNode::operator[](size_t index) const {
 float JsonNode::number() const {
   if (!value_->is_number()) fail(fmt::format("expected a number, got {}", typeName()));
   const double v = value_->get<double>();
-  if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max())
-    fail(fmt::format("expected a finite number, got {}", value_->dump()));
+  if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude)
+    fail(fmt::format("expected a finite number of magnitude at most 1e18, got {}", value_->dump()));
   return float(v);
 }
 
@@ -168,15 +168,14 @@ Vec3 JsonNode::nonZeroVec3() const {
   return v;
 }
 
-Rgb JsonNode::colour() const {
-  if (value_->is_number()) {  // a grey given as one number
-    const float g = numberInRange(0, std::numeric_limits<float>::max());
-    return Rgb{g};
-  }
+Rgb JsonNode::colour(float hi) const {
+  if (value_->is_number()) return Rgb{numberInRange(0, hi)};  // a grey given as one number
   const Rgb c = vec3();
   for (size_t i = 0; i < 3; ++i)
-    if (c[int(i)] < 0)
-      (*this)[i].fail(fmt::format("colour components must be ≥ 0, got {}", c[int(i)]));
+    if (!(c[int(i)] >= 0 && c[int(i)] <= hi))
+      (*this)[i].fail(hi == kMaxMagnitude
+                          ? fmt::format("colour components must be ≥ 0, got {}", c[int(i)])
+                          : fmt::format("must be between 0 and {}, got {}", hi, c[int(i)]));
   return c;
 }
 

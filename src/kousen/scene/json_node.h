@@ -43,7 +43,11 @@ class JsonNode {
   std::string string() const;
   Vec3 vec3() const;
   Vec3 nonZeroVec3() const;
-  Rgb colour() const;  // three finite, non-negative numbers
+  // Three numbers in [0, hi] (or one, for a grey).
+  Rgb colour(float hi = kMaxMagnitude) const;
+
+  // Larger numbers are refused: squared in single precision they would overflow.
+  static constexpr float kMaxMagnitude = 1e18f;
   Vec2 vec2() const;
 
  private:

@@ -15,14 +15,25 @@ namespace kousen {
 
 namespace {
 
-Material fromMtl(const tinyobj::material_t& m) {
+Material fromMtl(const tinyobj::material_t& m, const std::string& file) {
+  auto colour = [&](const tinyobj::real_t* c, const char* key) {
+    const Rgb v{c[0], c[1], c[2]};
+    if (!isFinite(v) || v.x < 0 || v.y < 0 || v.z < 0)
+      throw InputError(
+          fmt::format("{}: material '{}': {} must be three finite numbers ≥ 0", file, m.name, key));
+    return v;
+  };
   Material out;
   out.name = m.name;
-  out.diffuse = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+  out.diffuse = colour(m.diffuse, "Kd");
   out.ambient = out.diffuse;  // Ka is ignored, as documented: ambient reflectance is k_d
-  out.specular = {m.specular[0], m.specular[1], m.specular[2]};
-  out.shininess = std::max(0.0f, float(m.shininess));
-  out.transparency = Rgb{std::clamp(1.0f - float(m.dissolve), 0.0f, 1.0f)};
+  out.specular = colour(m.specular, "Ks");
+  if (!(m.shininess >= 0 && m.shininess <= 1e6f))
+    throw InputError(fmt::format("{}: material '{}': Ns must be between 0 and 1e6", file, m.name));
+  out.shininess = m.shininess;
+  if (!(m.dissolve >= 0 && m.dissolve <= 1))
+    throw InputError(fmt::format("{}: material '{}': d must be between 0 and 1", file, m.name));
+  out.transparency = Rgb{1.0f - float(m.dissolve)};
   return out;
 }
 
@@ -42,7 +53,7 @@ ObjMesh readObj(const std::filesystem::path& path) {
     throw InputError(fmt::format("{}: cannot read mesh: {}", name, std::strerror(errno)));
 
   tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
+  config.triangulate = false;  // we fan polygons ourselves, after checking every index
   config.vertex_color = false;
   tinyobj::ObjReader reader;
   if (!reader.ParseFromFile(name, config))
@@ -52,7 +63,7 @@ ObjMesh readObj(const std::filesystem::path& path) {
   ObjMesh out;
   if (!reader.Warning().empty())
     out.warnings.push_back(fmt::format("{}: {}", name, firstLine(reader.Warning())));
-  for (const auto& m : reader.GetMaterials()) out.materials.push_back(fromMtl(m));
+  for (const auto& m : reader.GetMaterials()) out.materials.push_back(fromMtl(m, name));
 
   auto mesh = std::make_shared<TriangleMesh>();
   const size_t nv = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3,
@@ -75,38 +86,36 @@ ObjMesh readObj(const std::filesystem::path& path) {
   std::unordered_map<Key, uint32_t, KeyHash> vertexOf;
   bool allHaveNormals = true, allHaveUvs = true;
   std::vector<Key> keys;
+  auto vertexFor = [&](const tinyobj::index_t& idx, const std::string& shape, size_t face) {
+    auto check = [&](int i, size_t n, const char* what) {
+      if (i < 0 || size_t(i) >= n)
+        throw InputError(fmt::format("{}: face {} of '{}' refers to {} {}, but the file has {}",
+                                     name, face + 1, shape, what, i + 1, n));
+    };
+    check(idx.vertex_index, nv, "vertex");
+    if (idx.normal_index >= 0) check(idx.normal_index, nn, "normal");
+    if (idx.texcoord_index >= 0) check(idx.texcoord_index, nt, "uv");
+    allHaveNormals &= idx.normal_index >= 0;
+    allHaveUvs &= idx.texcoord_index >= 0;
+    const Key key{idx.vertex_index, idx.normal_index, idx.texcoord_index};
+    auto [it, inserted] = vertexOf.try_emplace(key, uint32_t(keys.size()));
+    if (inserted) keys.push_back(key);
+    return it->second;
+  };
   for (const auto& shape : reader.GetShapes()) {
     const auto& m = shape.mesh;
     size_t offset = 0;
     for (size_t f = 0; f < m.num_face_vertices.size(); ++f) {
       const size_t arity = m.num_face_vertices[f];
-      if (arity != 3) {  // tinyobjloader leaves faces with fewer than 3 vertices alone
-        offset += arity;
-        continue;
-      }
-      for (size_t k = 0; k < 3; ++k) {
-        const tinyobj::index_t& idx = m.indices[offset + k];
-        if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= nv)
-          throw InputError(
-              fmt::format("{}: face {} of '{}' refers to vertex {}, but the file has {}", name,
-                          f + 1, shape.name, idx.vertex_index + 1, nv));
-        if (idx.normal_index >= 0 && size_t(idx.normal_index) >= nn)
-          throw InputError(
-              fmt::format("{}: face {} of '{}' refers to normal {}, but the file has {}", name,
-                          f + 1, shape.name, idx.normal_index + 1, nn));
-        if (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= nt)
-          throw InputError(fmt::format("{}: face {} of '{}' refers to uv {}, but the file has {}",
-                                       name, f + 1, shape.name, idx.texcoord_index + 1, nt));
-        allHaveNormals &= idx.normal_index >= 0;
-        allHaveUvs &= idx.texcoord_index >= 0;
-        const Key key{idx.vertex_index, idx.normal_index, idx.texcoord_index};
-        auto [it, inserted] = vertexOf.try_emplace(key, uint32_t(keys.size()));
-        if (inserted) keys.push_back(key);
-        mesh->indices.push_back(it->second);
-      }
       const int mat = f < m.material_ids.size() ? m.material_ids[f] : -1;
-      out.triangleMaterial.push_back(mat >= 0 && size_t(mat) < out.materials.size() ? mat : -1);
-      offset += 3;
+      // A polygon becomes the fan (v0, v[k], v[k+1]); lines and points (arity < 3) add nothing.
+      for (size_t k = 1; k + 1 < arity; ++k) {
+        mesh->indices.push_back(vertexFor(m.indices[offset], shape.name, f));
+        mesh->indices.push_back(vertexFor(m.indices[offset + k], shape.name, f));
+        mesh->indices.push_back(vertexFor(m.indices[offset + k + 1], shape.name, f));
+        out.triangleMaterial.push_back(mat >= 0 && size_t(mat) < out.materials.size() ? mat : -1);
+      }
+      offset += arity;
     }
   }
   for (const Key& k : keys) {

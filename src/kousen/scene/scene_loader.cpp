@@ -79,7 +79,8 @@ class Loader {
     if (auto s = n.find("screen")) {
       s->allowKeys({"left", "right", "bottom", "top", "distance"});
       ScreenWindow w{(*s)["left"].number(), (*s)["right"].number(), (*s)["bottom"].number(),
-                     (*s)["top"].number(), (*s)["distance"].numberInRange(0, 1e30f, true)};
+                     (*s)["top"].number(),
+                     (*s)["distance"].numberInRange(0, JsonNode::kMaxMagnitude, true)};
       if (!(w.right > w.left)) (*s)["right"].fail("right must be greater than left");
       if (!(w.top > w.bottom)) (*s)["top"].fail("top must be greater than bottom");
       c.screen = w;
@@ -138,9 +139,10 @@ class Loader {
     if (auto v = n.find("ambient")) m->ambient = v->colour();
     if (auto v = n.find("specular")) m->specular = v->colour();
     if (auto v = n.find("shininess")) m->shininess = v->numberInRange(0, 1e6f);
-    if (auto v = n.find("reflect")) m->reflect = v->colour();
-    if (auto v = n.find("transmit")) m->transmit = v->colour();
-    if (auto v = n.find("transparency")) m->transparency = v->colour();
+    // Fractions of light passed on: above 1 a branch would create light, and (1 − τ) turn negative.
+    if (auto v = n.find("reflect")) m->reflect = v->colour(1);
+    if (auto v = n.find("transmit")) m->transmit = v->colour(1);
+    if (auto v = n.find("transparency")) m->transparency = v->colour(1);
     if (auto v = n.find("ior")) m->ior = v->numberInRange(0, 1e6f, true);
     return m;
   }
@@ -212,6 +214,8 @@ class Loader {
           if (m[r].size() != 4) m[r].fail("expected a row of 4 numbers");
           for (size_t c = 0; c < 4; ++c) mat.m[r][c] = m[r][c].number();
         }
+        if (mat.m[3][0] != 0 || mat.m[3][1] != 0 || mat.m[3][2] != 0 || mat.m[3][3] != 1)
+          m[3].fail("the bottom row of an affine matrix must be [0, 0, 0, 1]");
         Matrix4 inv;
         if (!mat.inverse(&inv)) m.fail("the matrix is singular");
         t = t.then(Transform(mat, inv));
@@ -225,7 +229,7 @@ class Loader {
     if (type == "sphere") {
       n.allowKeys({"type", "center", "radius", "material"});
       const Vec3 c = n["center"].vec3();
-      const float r = n["radius"].numberInRange(0, 1e30f, true);
+      const float r = n["radius"].numberInRange(0, JsonNode::kMaxMagnitude, true);
       add(std::make_unique<Sphere>(c, r), materialRef(n["material"]));
     } else if (type == "plane") {
       n.allowKeys({"type", "point", "normal", "material"});
@@ -342,8 +346,17 @@ Scene loadSceneFromText(const std::string& text, const std::string& fileName,
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/false);
-  } catch (const nlohmann::json::parse_error& e) {
-    const auto [line, column] = lineAndColumn(text, e.byte);
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error knows the byte; other errors (a number too large for a double) do not.
+    const size_t byte = dynamic_cast<const nlohmann::json::parse_error*>(&e)
+                            ? static_cast<const nlohmann::json::parse_error&>(e).byte
+                            : 0;
+    if (byte == 0) {
+      std::string what = e.what();
+      if (auto space = what.find("] "); space != std::string::npos) what = what.substr(space + 2);
+      throw InputError(fmt::format("{}: JSON error: {}", fileName, what));
+    }
+    const auto [line, column] = lineAndColumn(text, byte);
     std::string what = e.what();
     // nlohmann's message reads "[json.exception.parse_error.101] parse error at line L,
     // column C: <reason>"; keep the reason, the position is ours.
