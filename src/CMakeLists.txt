@@ -3,6 +3,8 @@ add_library(kousen_core
   kousen/geometry/sphere.cpp
   kousen/geometry/triangle.cpp
   kousen/geometry/plane.cpp
+  kousen/geometry/metaballs.cpp
+  kousen/math/polynomial.cpp
   kousen/accel/linear.cpp
   kousen/accel/bvh_tree.cpp
   kousen/accel/bvh.cpp

@@ -16,6 +16,7 @@ add_executable(kousen_tests
   test_image.cpp
   test_scenes.cpp
   test_bvh.cpp
+  test_metaballs.cpp
 )
 target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
 target_compile_definitions(kousen_tests PRIVATE

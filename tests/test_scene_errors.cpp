@@ -167,6 +167,37 @@ TEST(SceneErrors, CoefficientsAboveOne) {
       "objects[0].material.reflect[1]", "between 0 and 1");
 }
 
+TEST(SceneErrors, BadMetaballs) {
+  const std::string ball = R"({"center": [0, 0, 0], "radius": 1, "strength": 1})";
+  expectError(
+      scene(kCamera,
+            R"({"type": "metaballs", "threshold": 0, "material": "m", "balls": [)" + ball + "]}"),
+      "objects[0].threshold", "must be > 0");
+  expectError(
+      scene(kCamera, R"({"type": "metaballs", "threshold": 0.5, "material": "m", "balls": []})"),
+      "objects[0].balls", "at least one ball");
+  expectError(
+      scene(
+          kCamera,
+          R"({"type": "metaballs", "threshold": 0.5, "material": "m", "balls": [{"center": [0,0,0], "radius": 1, "strength": 0}]})"),
+      "objects[0].balls[0].strength", "must not be zero");
+  expectError(
+      scene(
+          kCamera,
+          R"({"type": "metaballs", "threshold": 0.5, "material": "m", "balls": [{"center": [0,0,0], "radius": -1}]})"),
+      "objects[0].balls[0].radius", "must be > 0");
+  expectError(
+      scene(
+          kCamera,
+          R"({"type": "metaballs", "threshold": 0.5, "kernel": "gauss", "material": "m", "balls": [)" +
+              ball + "]}"),
+      "objects[0].kernel", "unknown kernel 'gauss'");
+  expectError(
+      scene(kCamera,
+            R"({"type": "metaballs", "threshold": 2, "material": "m", "balls": [)" + ball + "]}"),
+      "objects[0].threshold", "can never reach 2");
+}
+
 TEST(SceneErrors, DegenerateTriangle) {
   expectError(
       scene(kCamera,

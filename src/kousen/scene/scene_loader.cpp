@@ -11,6 +11,7 @@
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
+#include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
 #include "kousen/geometry/triangle.h"
@@ -239,9 +240,11 @@ class Loader {
       readTriangle(n);
     } else if (type == "mesh") {
       readMesh(n);
+    } else if (type == "metaballs") {
+      readMetaballs(n);
     } else {
-      n["type"].fail(
-          fmt::format("unknown object type '{}'; available: sphere, plane, triangle, mesh", type));
+      n["type"].fail(fmt::format(
+          "unknown object type '{}'; available: sphere, plane, triangle, mesh, metaballs", type));
     }
   }
 
@@ -263,6 +266,38 @@ class Loader {
     if (auto t = n.find("transform")) mesh->apply(readTransform(*t));
     if (mesh->isDegenerate(0)) vs.fail("the triangle is degenerate (zero area)");
     add(std::make_unique<Triangle>(std::move(mesh), 0), materialRef(n["material"]));
+  }
+
+  void readMetaballs(const JsonNode& n) {
+    n.allowKeys({"type", "threshold", "kernel", "balls", "material"});
+    const float threshold = n["threshold"].numberInRange(0, JsonNode::kMaxMagnitude, true);
+    Metaballs::Kernel kernel = Metaballs::Kernel::kQuartic;
+    if (auto k = n.find("kernel")) {
+      const std::string name = k->string();
+      if (name == "wyvill")
+        kernel = Metaballs::Kernel::kWyvill;
+      else if (name != "quartic")
+        k->fail(fmt::format("unknown kernel '{}'; available: quartic, wyvill", name));
+    }
+    const JsonNode list = n["balls"];
+    if (list.size() == 0) list.fail("a metaball group needs at least one ball");
+    std::vector<Metaballs::Ball> balls;
+    float positive = 0;
+    for (size_t i = 0; i < list.size(); ++i) {
+      const JsonNode b = list[i];
+      b.allowKeys({"center", "radius", "strength"});
+      const float strength = b.has("strength") ? b["strength"].number() : 1.0f;
+      if (strength == 0) b["strength"].fail("must not be zero");
+      positive += std::max(0.0f, strength);
+      balls.push_back({b["center"].vec3(),
+                       b["radius"].numberInRange(0, JsonNode::kMaxMagnitude, true), strength});
+    }
+    if (positive < threshold)
+      n["threshold"].fail(
+          fmt::format("the balls' positive strengths add up to {}: the field can never reach {}",
+                      positive, threshold));
+    add(std::make_unique<Metaballs>(std::move(balls), threshold, kernel),
+        materialRef(n["material"]));
   }
 
   void readMesh(const JsonNode& n) {
