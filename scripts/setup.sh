@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages Kousen needs to build, test and benchmark.
+# Installs the Debian 12 packages Kousen needs to build and test; with --bench also the
+# reference renderers the benchmarks compare against (POV-Ray, Embree).
 # Idempotent: it only calls apt-get when a package is missing. Run as root (or with sudo).
 set -euo pipefail
 
@@ -10,6 +11,9 @@ packages=(
   libtbb-dev libopenexr-dev libpng-dev
   clang-format
 )
+if [[ ${1:-} == --bench ]]; then
+  packages+=(povray python3)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

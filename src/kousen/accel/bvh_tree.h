@@ -38,6 +38,9 @@ class BvhTree {
   // skipped. visit returns true to stop the traversal at once (any-hit search).
   template <class Visit>
   void traverse(const Ray& ray, const float& tMax, Visit&& visit) const;
+  // Calls visit(slot) for every item in every leaf whose box contains p.
+  template <class Visit>
+  void visitContaining(const Vec3& p, Visit&& visit) const;
 
  private:
   struct Item;
@@ -95,6 +98,25 @@ void BvhTree::traverse(const Ray& ray, const float& tMax, Visit&& visit) const {
       if (top == 0) return;
       node = stack[--top];
     } while (enterBox(nodes_[node].bounds, ray.o, invD, tMax) == kInfinity);
+  }
+}
+
+template <class Visit>
+void BvhTree::visitContaining(const Vec3& p, Visit&& visit) const {
+  if (nodes_.empty()) return;
+  uint32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const uint32_t index = stack[--top];
+    const Node& n = nodes_[index];
+    if (!n.bounds.contains(p)) continue;
+    if (n.count) {
+      for (uint32_t slot = n.offset; slot < n.offset + n.count; ++slot) visit(slot);
+    } else {
+      stack[top++] = n.offset;
+      stack[top++] = index + 1;
+    }
   }
 }
 

@@ -21,17 +21,25 @@ KernelPoly kernelPoly(Metaballs::Kernel k) {
   return {{1, -22.0 / 9, 17.0 / 9, -4.0 / 9}, 3};
 }
 
-// A ball's influence along a ray: the parameter interval inside its sphere.
+// A ball's influence along a ray: the parameter interval inside its sphere, and the most it
+// can add to F there (s·f at the closest approach; 0 for negative balls).
 struct Span {
   double t0, t1;
+  double peak;
   uint32_t ball;
 };
 
 struct Event {
   double t;
-  uint32_t ball;
+  uint32_t span;
   bool enters;
 };
+
+double kernelAt(const KernelPoly& k, double y) {
+  double f = k.f[k.degree];
+  for (int j = k.degree - 1; j >= 0; --j) f = f * y + k.f[j];
+  return f;
+}
 
 }  // namespace
 
@@ -51,32 +59,31 @@ Metaballs::Metaballs(std::vector<Ball> balls, float threshold, Kernel kernel)
 double Metaballs::field(const Vec3& p) const {
   const KernelPoly k = kernelPoly(kernel_);
   double sum = 0;
-  for (const Ball& b : balls_) {
+  tree_.visitContaining(p, [&](uint32_t slot) {
+    const Ball& b = balls_[slot];
     const double dx = double(p.x) - b.center.x, dy = double(p.y) - b.center.y,
                  dz = double(p.z) - b.center.z;
     const double y = (dx * dx + dy * dy + dz * dz) / (double(b.radius) * b.radius);
-    if (y >= 1) continue;
-    double f = k.f[k.degree];
-    for (int i = k.degree - 1; i >= 0; --i) f = f * y + k.f[i];
-    sum += b.strength * f;
-  }
+    if (y < 1) sum += b.strength * kernelAt(k, y);
+  });
   return sum;
 }
 
 Vec3 Metaballs::gradient(const Vec3& p) const {
   const KernelPoly k = kernelPoly(kernel_);
   double g[3] = {0, 0, 0};
-  for (const Ball& b : balls_) {
+  tree_.visitContaining(p, [&](uint32_t slot) {
+    const Ball& b = balls_[slot];
     const double d[3] = {double(p.x) - b.center.x, double(p.y) - b.center.y,
                          double(p.z) - b.center.z};
     const double r2 = double(b.radius) * b.radius;
     const double y = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) / r2;
-    if (y >= 1) continue;
+    if (y >= 1) return;
     double df = k.degree * k.f[k.degree];  // df/dy
     for (int i = k.degree - 1; i >= 1; --i) df = df * y + i * k.f[i];
     // ∇y = 2(P − C)/R²
     for (int a = 0; a < 3; ++a) g[a] += b.strength * df * 2 * d[a] / r2;
-  }
+  });
   return {float(g[0]), float(g[1]), float(g[2])};
 }
 
@@ -90,6 +97,7 @@ std::optional<ShapeHit> Metaballs::intersect(const Ray& ray) const {
   const double tMax = ray.tMax;
 
   // 1. The balls whose influence sphere the ray crosses, with their parameter intervals.
+  const KernelPoly k = kernelPoly(kernel_);
   tree_.traverse(ray, ray.tMax, [&](uint32_t slot) {
     const Ball& b = balls_[slot];
     const double f[3] = {o[0] - b.center.x, o[1] - b.center.y, o[2] - b.center.z};
@@ -105,35 +113,56 @@ std::optional<ShapeHit> Metaballs::intersect(const Ray& ray) const {
     const double h = std::sqrt((r2 - l2) / dd);
     const double tc = -fd / dd;
     const double t0 = std::max(tc - h, 0.0), t1 = std::min(tc + h, tMax);
-    if (t0 < t1) spans.push_back({t0, t1, slot});
+    if (!(t0 < t1)) return false;
+    double peak = 0;
+    if (b.strength > 0) {
+      const double tClosest = std::clamp(tc, t0, t1);
+      double y = 0;
+      for (int a = 0; a < 3; ++a) y += (f[a] + tClosest * d[a]) * (f[a] + tClosest * d[a]);
+      peak = b.strength * kernelAt(k, std::min(1.0, y / r2));
+    }
+    spans.push_back({t0, t1, peak, slot});
     return false;
   });
   if (spans.empty()) return std::nullopt;
 
   // 2. Sweep the pieces between interval ends in order, keeping the set of balls in effect.
   events.clear();
-  for (const Span& s : spans) {
-    events.push_back({s.t0, s.ball, true});
-    events.push_back({s.t1, s.ball, false});
+  for (uint32_t i = 0; i < spans.size(); ++i) {
+    events.push_back({spans[i].t0, i, true});
+    events.push_back({spans[i].t1, i, false});
   }
   std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
     return a.t < b.t || (a.t == b.t && a.enters < b.enters);  // leave before entering
   });
   active.clear();
-  const KernelPoly k = kernelPoly(kernel_);
   const double T = threshold_;
+  double peakSum = 0;  // Σ peaks of the active spans: a first, cheap bound of F on the piece
   for (size_t e = 0; e + 1 < events.size(); ++e) {
     const Event& ev = events[e];
     if (ev.enters) {
-      active.push_back(ev.ball);
+      active.push_back(spans[ev.span].ball);
+      peakSum += spans[ev.span].peak;
     } else {
-      active.erase(std::find(active.begin(), active.end(), ev.ball));
+      active.erase(std::find(active.begin(), active.end(), spans[ev.span].ball));
+      peakSum = active.empty() ? 0 : peakSum - spans[ev.span].peak;
     }
     const double ta = ev.t, tb = events[e + 1].t;
-    if (!(tb > ta) || active.empty()) continue;
-    // F ≤ Σ positive strengths (f ≤ 1): if that cannot reach T, no crossing in this piece.
+    if (!(tb > ta) || active.empty() || peakSum < T * (1 - 1e-9)) continue;
+    // An upper bound of F on the piece: f falls with y, so a positive ball gives at most
+    // s·f(y at its closest approach within the piece); negative balls only lower F. If even
+    // that cannot reach T there is no crossing in this piece, and no polynomial to build.
     double reach = 0;
-    for (uint32_t i : active) reach += std::max(0.0f, balls_[i].strength);
+    for (uint32_t i : active) {
+      const Ball& b = balls_[i];
+      if (b.strength <= 0) continue;
+      double g[3];
+      for (int a = 0; a < 3; ++a) g[a] = o[a] - b.center[a];
+      const double tc = std::clamp(-(g[0] * d[0] + g[1] * d[1] + g[2] * d[2]) / dd, ta, tb);
+      double y = 0;
+      for (int a = 0; a < 3; ++a) y += (g[a] + tc * d[a]) * (g[a] + tc * d[a]);
+      reach += b.strength * kernelAt(k, std::min(1.0, y / (double(b.radius) * b.radius)));
+    }
     if (reach < T) continue;
 
     // F(ta + s) − T as a polynomial in the local parameter s ∈ [0, tb − ta].
