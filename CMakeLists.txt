@@ -15,6 +15,10 @@ option(KOUSEN_BUILD_TESTS "Build the test suite" ON)
 option(KOUSEN_BUILD_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# No fused multiply-add contraction: a product-difference such as a cross product must give
+# the same bits wherever the compiler inlines it (and exactly 0 for parallel vectors), so that
+# the same ray gets the same answer on every code path.
+add_compile_options(-ffp-contract=off)
 if(KOUSEN_WERROR)
   add_compile_options(-Werror)
 endif()

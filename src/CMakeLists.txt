@@ -4,6 +4,7 @@ add_library(kousen_core
   kousen/geometry/triangle.cpp
   kousen/geometry/plane.cpp
   kousen/geometry/metaballs.cpp
+  kousen/geometry/mesh_shape.cpp
   kousen/math/polynomial.cpp
   kousen/accel/linear.cpp
   kousen/accel/bvh_tree.cpp

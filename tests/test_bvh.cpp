@@ -6,6 +6,7 @@
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
+#include "kousen/geometry/mesh_shape.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
 #include "kousen/geometry/triangle.h"
@@ -176,6 +177,47 @@ TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
   const BvhAggregate bvh(prims);
   expectInvariants(bvh, prims.size());
   expectAgreement(prims, 8, 1500);
+}
+
+TEST(MeshShape, BottomLevelTreeAgreesWithTriangleByTriangle) {
+  // A mesh as one shape (its own BVH, packed triangles) against each triangle as a shape
+  // tested one by one; degenerate triangles are left out but keep their indices.
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> u(-10, 10), s(-1, 1);
+  auto mesh = std::make_shared<TriangleMesh>();
+  for (uint32_t i = 0; i < 5000; ++i) {
+    const Vec3 c{u(rng), u(rng), u(rng)};
+    for (int k = 0; k < 3; ++k) mesh->positions.push_back(c + Vec3{s(rng), s(rng), s(rng)});
+    if (i % 100 == 0) mesh->positions.back() = mesh->positions[mesh->positions.size() - 2];
+    for (int k = 0; k < 3; ++k) mesh->indices.push_back(3 * i + k);
+  }
+  const MeshShape shape(mesh);
+  EXPECT_EQ(shape.degenerateCount(), 50u);
+  Material m;
+  std::vector<std::unique_ptr<Shape>> owned;
+  std::vector<Primitive> prims;
+  for (uint32_t t = 0; t < mesh->triangleCount(); ++t) {
+    owned.push_back(std::make_unique<Triangle>(mesh, t));
+    prims.push_back({owned.back().get(), &m});
+  }
+  const LinearAggregate reference(prims);
+  std::normal_distribution<float> g;
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    Ray ray{{u(rng), u(rng), u(rng)}, {g(rng), g(rng), g(rng)}};
+    if (i % 3 == 0) ray.tMax = std::abs(u(rng));
+    const auto a = shape.intersect(ray);
+    const auto b = reference.intersect(ray);
+    ASSERT_EQ(bool(a), bool(b)) << "ray " << i;
+    EXPECT_EQ(shape.occluded(ray), bool(b)) << "ray " << i;
+    if (!a) continue;
+    ++hits;
+    EXPECT_EQ(a->t, b->shapeHit.t) << "ray " << i;
+    // The index names the triangle that was hit: its surface lies at the hit point.
+    const SurfaceInteraction si = shape.surface(ray, *a);
+    EXPECT_LT(length(si.p - ray.at(a->t)), 1e-3f) << "ray " << i;
+  }
+  EXPECT_GT(hits, 2000);
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ TEST(Polynomial, CloseRootsAreNotSteppedOver) {
   p.c = {a * b, -(a + b), a * b + 1, -(a + b), 1};
   const auto r = firstCrossing(p, 0, 3);
   ASSERT_TRUE(r);
-  EXPECT_NEAR(*r, a, 1e-12);
+  EXPECT_NEAR(*r, a, 1e-10);  // the root's conditioning: |p'| ≈ 2e-5 there
 }
 
 // The radius where one ball's field equals T: f(y) = T/s with y = r²/R².

@@ -40,10 +40,10 @@ std::optional<Hit> BvhAggregate::intersect(const Ray& ray) const {
 
 bool BvhAggregate::occluded(const Ray& ray) const {
   for (const Primitive& prim : unbounded_)
-    if (prim.shape->intersect(ray)) return true;
+    if (prim.shape->occluded(ray)) return true;
   bool hit = false;
   tree_.traverse(ray, ray.tMax,
-                 [&](uint32_t slot) { return hit = bool(bounded_[slot].shape->intersect(ray)); });
+                 [&](uint32_t slot) { return hit = bounded_[slot].shape->occluded(ray); });
   return hit;
 }
 

@@ -17,7 +17,7 @@ std::optional<Hit> LinearAggregate::intersect(const Ray& ray) const {
 
 bool LinearAggregate::occluded(const Ray& ray) const {
   for (const Primitive& prim : primitives_)
-    if (prim.shape->intersect(ray)) return true;
+    if (prim.shape->occluded(ray)) return true;
   return false;
 }
 

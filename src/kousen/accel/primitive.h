@@ -6,10 +6,12 @@ namespace kousen {
 
 struct Material;
 
-// A shape placed in the scene with what it is made of.
+// A shape placed in the scene with what it is made of: one material, or (for a mesh whose
+// faces differ) one per part, indexed by ShapeHit::index.
 struct Primitive {
   const Shape* shape;
   const Material* material;
+  const Material* const* partMaterials = nullptr;
 };
 
 // The nearest hit a query found.
@@ -19,6 +21,10 @@ struct Hit {
 
   SurfaceInteraction surface(const Ray& ray) const {
     return primitive->shape->surface(ray, shapeHit);
+  }
+  const Material* material() const {
+    return primitive->partMaterials ? primitive->partMaterials[shapeHit.index]
+                                    : primitive->material;
   }
 };
 

@@ -3,6 +3,7 @@
 // normal there. The first two are `intersect` (cheap, called for every candidate); the third is
 // `surface` (called once, for the nearest hit only).
 
+#include <cstdint>
 #include <optional>
 
 #include "kousen/geometry/bounds.h"
@@ -15,6 +16,7 @@ namespace kousen {
 struct ShapeHit {
   float t;
   float u = 0, v = 0;
+  uint32_t index = 0;  // which part of the shape was hit (the triangle of a mesh)
 };
 
 // Everything shading needs about the visible point.
@@ -31,6 +33,8 @@ class Shape {
   virtual ~Shape() = default;
   // The nearest hit with 0 < t < ray.tMax, if any.
   virtual std::optional<ShapeHit> intersect(const Ray& ray) const = 0;
+  // Whether anything of the shape lies in (0, ray.tMax): may stop at the first hit found.
+  virtual bool occluded(const Ray& ray) const { return bool(intersect(ray)); }
   virtual SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const = 0;
   // Infinite for unbounded shapes (planes).
   virtual Bounds3 bounds() const = 0;

@@ -6,35 +6,14 @@
 
 namespace kousen {
 
-std::optional<ShapeHit> intersectTriangle(const Ray& ray, const Vec3& p0, const Vec3& p1,
-                                          const Vec3& p2) {
-  const Vec3 v1 = p1 - p0, v2 = p2 - p0, T = ray.o - p0;
-  const Vec3 P = cross(ray.d, v2);
-  const float det = dot(P, v1);  // = (V1×V2)·D up to sign: zero when the ray is parallel
-  if (det == 0) return std::nullopt;
-  const float invDet = 1 / det;
-  const float u = dot(T, P) * invDet;
-  if (!(u >= 0 && u <= 1)) return std::nullopt;
-  const Vec3 Q = cross(T, v1);
-  const float v = dot(ray.d, Q) * invDet;
-  if (!(v >= 0 && u + v <= 1)) return std::nullopt;
-  const float t = dot(v2, Q) * invDet;
-  if (!(t > 0 && t < ray.tMax)) return std::nullopt;
-  // A t within the rounding error of the triple product V2·(T×V1) is the ray's own surface.
-  const Vec3 aT = abs(T), a1 = abs(v1);
-  const Vec3 crossAbs{aT.y * a1.z + aT.z * a1.y, aT.z * a1.x + aT.x * a1.z,
-                      aT.x * a1.y + aT.y * a1.x};
-  if (t <= gamma(7) * dot(abs(v2), crossAbs) * std::abs(invDet)) return std::nullopt;
-  return ShapeHit{t, u, v};
-}
-
 std::optional<ShapeHit> Triangle::intersect(const Ray& ray) const {
   return intersectTriangle(ray, vertex(0), vertex(1), vertex(2));
 }
 
-SurfaceInteraction Triangle::surface(const Ray&, const ShapeHit& hit) const {
-  const uint32_t* idx = &mesh_->indices[3 * index_];
-  const Vec3 &p0 = vertex(0), &p1 = vertex(1), &p2 = vertex(2);
+SurfaceInteraction triangleSurface(const TriangleMesh& mesh, uint32_t index, const ShapeHit& hit) {
+  const uint32_t* idx = &mesh.indices[3 * index];
+  const Vec3 &p0 = mesh.positions[idx[0]], &p1 = mesh.positions[idx[1]],
+             &p2 = mesh.positions[idx[2]];
   const float b0 = 1 - hit.u - hit.v, b1 = hit.u, b2 = hit.v;
   SurfaceInteraction si;
   // From barycentrics rather than o + t·d: the error bound is then independent of the ray.
@@ -42,17 +21,17 @@ SurfaceInteraction Triangle::surface(const Ray&, const ShapeHit& hit) const {
   si.pError = gamma(7) * (abs(b0 * p0) + abs(b1 * p1) + abs(b2 * p2));
   si.ng = normalize(cross(p1 - p0, p2 - p0));  // the lecture's face normal V1×V2
   si.ns = si.ng;
-  if (!mesh_->normals.empty()) {
+  if (!mesh.normals.empty()) {
     const Vec3 n =
-        b0 * mesh_->normals[idx[0]] + b1 * mesh_->normals[idx[1]] + b2 * mesh_->normals[idx[2]];
+        b0 * mesh.normals[idx[0]] + b1 * mesh.normals[idx[1]] + b2 * mesh.normals[idx[2]];
     const float len = length(n);
     if (len > 0 && std::isfinite(len)) {
       si.ns = n / len;
       si.ng = faceForward(si.ng, si.ns);  // the artist's normals say which side is out
     }
   }
-  if (!mesh_->uvs.empty()) {
-    const Vec2 &t0 = mesh_->uvs[idx[0]], &t1 = mesh_->uvs[idx[1]], &t2 = mesh_->uvs[idx[2]];
+  if (!mesh.uvs.empty()) {
+    const Vec2 &t0 = mesh.uvs[idx[0]], &t1 = mesh.uvs[idx[1]], &t2 = mesh.uvs[idx[2]];
     si.uv = {b0 * t0.x + b1 * t1.x + b2 * t2.x, b0 * t0.y + b1 * t1.y + b2 * t2.y};
   } else {
     si.uv = {hit.u, hit.v};

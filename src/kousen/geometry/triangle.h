@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "kousen/geometry/shape.h"
+#include "kousen/math/float_bits.h"
 #include "kousen/math/transform.h"
 
 namespace kousen {
@@ -25,18 +26,50 @@ struct TriangleMesh {
 };
 
 // Möller & Trumbore (1997), exactly as in the lecture: solve E + D·t = (1−u−v)·P0 + u·P1 + v·P2
-// by Cramer's rule with scalar triple products. Edges count as inside (u, v ≥ 0, u + v ≤ 1) so a
-// ray through an edge shared by two triangles cannot slip between them.
-std::optional<ShapeHit> intersectTriangle(const Ray& ray, const Vec3& p0, const Vec3& p1,
-                                          const Vec3& p2);
+// by Cramer's rule with scalar triple products, given P0 and the edges V1 = P1 − P0,
+// V2 = P2 − P0. Edges count as inside (u, v ≥ 0, u + v ≤ 1) so a ray through an edge shared by
+// two triangles cannot slip between them.
+inline std::optional<ShapeHit> intersectTriangleEdges(const Ray& ray, const Vec3& p0,
+                                                      const Vec3& v1, const Vec3& v2) {
+  const Vec3 T = ray.o - p0;
+  const Vec3 P = cross(ray.d, v2);
+  const float det = dot(P, v1);  // = (V1×V2)·D up to sign: zero when the ray is parallel
+  if (det == 0) return std::nullopt;
+  const float invDet = 1 / det;
+  const float u = dot(T, P) * invDet;
+  if (!(u >= 0 && u <= 1)) return std::nullopt;
+  const Vec3 Q = cross(T, v1);
+  const float v = dot(ray.d, Q) * invDet;
+  if (!(v >= 0 && u + v <= 1)) return std::nullopt;
+  const float t = dot(v2, Q) * invDet;
+  if (!(t > 0 && t < ray.tMax)) return std::nullopt;
+  // A t within the rounding error of the triple product V2·(T×V1) is the ray's own surface.
+  const Vec3 aT = abs(T), a1 = abs(v1);
+  const Vec3 crossAbs{aT.y * a1.z + aT.z * a1.y, aT.z * a1.x + aT.x * a1.z,
+                      aT.x * a1.y + aT.y * a1.x};
+  if (t <= gamma(7) * dot(abs(v2), crossAbs) * std::abs(invDet)) return std::nullopt;
+  return ShapeHit{t, u, v};
+}
 
+inline std::optional<ShapeHit> intersectTriangle(const Ray& ray, const Vec3& p0, const Vec3& p1,
+                                                 const Vec3& p2) {
+  return intersectTriangleEdges(ray, p0, p1 - p0, p2 - p0);
+}
+
+// Point, error bound, normals and uv of a hit on triangle `index` of `mesh`.
+SurfaceInteraction triangleSurface(const TriangleMesh& mesh, uint32_t index, const ShapeHit& hit);
+
+// One triangle of a mesh as a shape of its own (the brute-force reference; meshes are rendered
+// through MeshShape).
 class Triangle final : public Shape {
  public:
   Triangle(std::shared_ptr<const TriangleMesh> mesh, uint32_t index)
       : mesh_(std::move(mesh)), index_(index) {}
 
   std::optional<ShapeHit> intersect(const Ray& ray) const override;
-  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const override;
+  SurfaceInteraction surface(const Ray&, const ShapeHit& hit) const override {
+    return triangleSurface(*mesh_, index_, hit);
+  }
   Bounds3 bounds() const override;
 
  private:

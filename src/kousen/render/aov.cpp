@@ -25,7 +25,7 @@ Rgb AovIntegrator::li(const Ray& ray, RayCounts& counts) const {
     case Aov::kDepth:
       return Rgb{hit->shapeHit.t * length(ray.d)};
     case Aov::kAlbedo:
-      return hit->primitive->material->diffuse;
+      return hit->material()->diffuse;
     case Aov::kNormal:
       return hit->surface(ray).ns;
     case Aov::kUv: {

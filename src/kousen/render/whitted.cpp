@@ -31,7 +31,7 @@ Rgb WhittedIntegrator::transmittance(Ray ray, const Vec3* lightPosition, RayCoun
     ++counts.shadow;
     const auto hit = scene_.aggregate->intersect(ray);
     if (!hit) return t;
-    t *= hit->primitive->material->shadowFilter();
+    t *= hit->material()->shadowFilter();
     if (maxComponent(t) <= 0) return Rgb{0.0f};
     const SurfaceInteraction si = hit->surface(ray);
     ray = lightPosition ? spawnRayTo(si, *lightPosition) : spawnRay(si, ray.d);
@@ -66,7 +66,7 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
   const auto hit = scene_.aggregate->intersect(ray);
   if (!hit) return scene_.background;
   const SurfaceInteraction si = hit->surface(ray);
-  const Material& m = *hit->primitive->material;
+  const Material& m = *hit->material();
   const Vec3 d = normalize(ray.d);
   const Vec3 toEye = -d;
   const Vec3 n = faceForward(si.ns, toEye);  // shade the side the ray sees

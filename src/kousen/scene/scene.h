@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,7 @@ struct Scene {
   std::vector<std::unique_ptr<Material>> materials;
   std::vector<std::unique_ptr<Light>> lights;
   std::vector<std::unique_ptr<Shape>> shapes;
+  std::deque<std::vector<const Material*>> partMaterials;  // for meshes whose faces differ
   std::unique_ptr<Aggregate> aggregate;
   size_t primitiveCount = 0;
   // Whether some material lets shadow rays through (they then need the closest-hit walk).

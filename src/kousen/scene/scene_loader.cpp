@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -11,6 +12,7 @@
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
+#include "kousen/geometry/mesh_shape.h"
 #include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
@@ -265,7 +267,7 @@ class Loader {
     mesh->indices = {0, 1, 2};
     if (auto t = n.find("transform")) mesh->apply(readTransform(*t));
     if (mesh->isDegenerate(0)) vs.fail("the triangle is degenerate (zero area)");
-    add(std::make_unique<Triangle>(std::move(mesh), 0), materialRef(n["material"]));
+    add(std::make_unique<MeshShape>(std::move(mesh)), materialRef(n["material"]));
   }
 
   void readMetaballs(const JsonNode& n) {
@@ -319,30 +321,43 @@ class Loader {
       scene_.materials.push_back(std::make_unique<Material>(m));
       fromFile.push_back(scene_.materials.back().get());
     }
+    // One material per face, unless they are all the same.
+    std::vector<const Material*> faces(obj.mesh->triangleCount(), override);
     const Material* fallback = nullptr;
-    size_t degenerate = 0;
-    for (size_t t = 0; t < obj.mesh->triangleCount(); ++t) {
-      if (obj.mesh->isDegenerate(t)) {
-        ++degenerate;
-        continue;
-      }
-      const Material* m = override;
-      if (!m && obj.triangleMaterial[t] >= 0) m = fromFile[obj.triangleMaterial[t]];
-      if (!m) {
+    for (size_t t = 0; t < faces.size(); ++t) {
+      if (!faces[t] && obj.triangleMaterial[t] >= 0) faces[t] = fromFile[obj.triangleMaterial[t]];
+      if (!faces[t]) {
         if (!fallback) {
           scene_.materials.push_back(std::make_unique<Material>());
           scene_.materials.back()->name = "default";
           scene_.materials.back()->ambient = scene_.materials.back()->diffuse;
           fallback = scene_.materials.back().get();
         }
-        m = fallback;
+        faces[t] = fallback;
       }
-      add(std::make_unique<Triangle>(obj.mesh, uint32_t(t)), m);
     }
-    for (auto& w : obj.warnings) warn(std::move(w));
+    size_t degenerate = 0;
+    for (uint32_t t = 0; t < obj.mesh->triangleCount(); ++t)
+      degenerate += obj.mesh->isDegenerate(t);
     if (degenerate)
       warn(fmt::format("{}: {}: skipped {} degenerate triangle(s) of {}", fileNode.file(),
                        fileNode.path(), degenerate, obj.mesh->triangleCount()));
+    for (auto& w : obj.warnings) warn(std::move(w));
+
+    if (scene_.settings.accelerator == AcceleratorKind::kLinear) {
+      // The lecture's loop: every triangle an object of its own, tested by every ray.
+      for (uint32_t t = 0; t < obj.mesh->triangleCount(); ++t)
+        if (!obj.mesh->isDegenerate(t)) add(std::make_unique<Triangle>(obj.mesh, t), faces[t]);
+      return;
+    }
+    auto shape = std::make_unique<MeshShape>(obj.mesh);
+    const Material* first = faces[0];
+    const bool uniform =
+        std::all_of(faces.begin(), faces.end(), [&](const Material* m) { return m == first; });
+    const Material* const* parts = nullptr;
+    if (!uniform) parts = scene_.partMaterials.emplace_back(std::move(faces)).data();
+    primitives_.push_back({shape.get(), uniform ? first : nullptr, parts});
+    scene_.shapes.push_back(std::move(shape));
   }
 
   void add(std::unique_ptr<Shape> shape, const Material* material) {
