@@ -14,6 +14,8 @@ add_library(kousen_core
   kousen/scene/scene.cpp
   kousen/scene/json_node.cpp
   kousen/scene/obj_reader.cpp
+  kousen/scene/ply_reader.cpp
+  kousen/scene/mesh_file.cpp
   kousen/scene/scene_loader.cpp
   kousen/render/whitted.cpp
   kousen/render/aov.cpp

@@ -17,6 +17,7 @@ add_executable(kousen_tests
   test_scenes.cpp
   test_bvh.cpp
   test_metaballs.cpp
+  test_ply.cpp
 )
 target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
 target_compile_definitions(kousen_tests PRIVATE

@@ -164,7 +164,7 @@ TEST(Bvh, RayInAFacePlaneOfABoxStillFindsItsHit) {
 TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
   const std::filesystem::path file = KOUSEN_SHARED_DIR "/data/meshes/stanford-bunny.obj";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "../shared/data is not present";
-  const ObjMesh obj = readObj(file);
+  const MeshFile obj = readObj(file);
   obj.mesh->apply(Transform::scale(Vec3{60}));  // the bunny is ~0.15 units; fill the ray box
   Material m;
   std::vector<std::unique_ptr<Shape>> shapes;

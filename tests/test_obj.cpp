@@ -19,7 +19,7 @@ fs::path writeTemp(const std::string& name, const std::string& text) {
 }
 
 TEST(ObjReader, QuadIsFannedIntoTwoTrianglesWithSharedVertices) {
-  const ObjMesh obj =
+  const MeshFile obj =
       readObj(writeTemp("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
   EXPECT_EQ(obj.mesh->triangleCount(), 2u);
   EXPECT_EQ(obj.mesh->positions.size(), 4u);
@@ -29,14 +29,14 @@ TEST(ObjReader, QuadIsFannedIntoTwoTrianglesWithSharedVertices) {
 }
 
 TEST(ObjReader, PolygonsAreFannedFromTheirFirstVertex) {
-  const ObjMesh obj = readObj(
+  const MeshFile obj = readObj(
       writeTemp("pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 3 0\nv -1 1 0\nf 1 2 3 4 5\n"));
   ASSERT_EQ(obj.mesh->triangleCount(), 3u);
   for (size_t t = 0; t < 3; ++t) EXPECT_EQ(obj.mesh->indices[3 * t], obj.mesh->indices[0]);
 }
 
 TEST(ObjReader, MirroringTransformKeepsFaceNormalsOutward) {
-  ObjMesh obj = readObj(writeTemp("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));  // +z
+  MeshFile obj = readObj(writeTemp("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));  // +z
   obj.mesh->apply(Transform::scale({1, 1, -1}));  // mirrored: the outside is now −z
   Triangle tri(obj.mesh, 0);
   const Ray ray{{0.2f, 0.2f, -1}, {0, 0, 1}};
@@ -45,13 +45,13 @@ TEST(ObjReader, MirroringTransformKeepsFaceNormalsOutward) {
 }
 
 TEST(ObjReader, NegativeIndicesCountFromTheEnd) {
-  const ObjMesh obj = readObj(writeTemp("neg.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n"));
+  const MeshFile obj = readObj(writeTemp("neg.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n"));
   ASSERT_EQ(obj.mesh->triangleCount(), 1u);
   EXPECT_EQ(obj.mesh->positions[obj.mesh->indices[1]], Vec3(1, 0, 0));
 }
 
 TEST(ObjReader, NormalsAndUvsFollowTheirOwnIndices) {
-  const ObjMesh obj = readObj(
+  const MeshFile obj = readObj(
       writeTemp("nuv.obj",
                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0.5 0.25\nvt 1 1\nf 1/1/1 2/2/1 3/1/1\n"));
   ASSERT_EQ(obj.mesh->normals.size(), 3u);
@@ -62,7 +62,7 @@ TEST(ObjReader, NormalsAndUvsFollowTheirOwnIndices) {
 
 TEST(ObjReader, MaterialsComeFromTheMtl) {
   writeTemp("m.mtl", "newmtl shiny\nKd 0.5 0.25 1\nKs 0.1 0.2 0.3\nNs 50\nd 0.75\n");
-  const ObjMesh obj = readObj(
+  const MeshFile obj = readObj(
       writeTemp("m.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"));
   ASSERT_EQ(obj.materials.size(), 1u);
   EXPECT_EQ(obj.triangleMaterial, (std::vector<int>{0}));
@@ -85,7 +85,7 @@ TEST(ObjReader, ErrorsNameTheFile) {
 }
 
 TEST(ObjReader, TheShippedCornellBox) {
-  const ObjMesh obj = readObj(KOUSEN_SOURCE_DIR "/scenes/models/cornell_box.obj");
+  const MeshFile obj = readObj(KOUSEN_SOURCE_DIR "/scenes/models/cornell_box.obj");
   EXPECT_EQ(obj.mesh->triangleCount(), 36u);  // 18 quads
   EXPECT_EQ(obj.materials.size(), 5u);
 }
@@ -93,7 +93,7 @@ TEST(ObjReader, TheShippedCornellBox) {
 TEST(ObjReader, TheStanfordBunnyFromSharedData) {
   const fs::path bunny = KOUSEN_SHARED_DIR "/data/meshes/stanford-bunny.obj";
   if (!fs::exists(bunny)) GTEST_SKIP() << "../shared/data is not present";
-  const ObjMesh obj = readObj(bunny);
+  const MeshFile obj = readObj(bunny);
   EXPECT_GT(obj.mesh->triangleCount(), 60000u);
 }
 

@@ -209,7 +209,7 @@ TEST(SceneErrors, MissingOrUnreadableMeshFile) {
   expectError(scene(kCamera, R"({"type": "mesh", "file": "no/such/model.obj"})"), "objects[0].file",
               "cannot read mesh");
   expectError(scene(kCamera, R"({"type": "mesh", "file": "scenes"})"), "objects[0].file",
-              "not an OBJ file");
+              "unknown mesh format");
   expectError(scene(kCamera, R"({"type": "mesh", "file": "scenes.obj"})"), "objects[0].file",
               "cannot read mesh");
   const auto dir = std::filesystem::temp_directory_path() / "kousen-dir.obj";

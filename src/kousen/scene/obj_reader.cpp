@@ -44,13 +44,9 @@ std::string firstLine(const std::string& s) {
 
 }  // namespace
 
-ObjMesh readObj(const std::filesystem::path& path) {
+MeshFile readObj(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(fmt::format("{}: is a directory, not a mesh file", name));
-  if (!std::ifstream(path).good())
-    throw InputError(fmt::format("{}: cannot read mesh: {}", name, std::strerror(errno)));
+  checkReadableFile(path, "mesh");
 
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;  // we fan polygons ourselves, after checking every index
@@ -60,7 +56,7 @@ ObjMesh readObj(const std::filesystem::path& path) {
     throw InputError(fmt::format("{}: {}", name, firstLine(reader.Error())));
 
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
-  ObjMesh out;
+  MeshFile out;
   if (!reader.Warning().empty())
     out.warnings.push_back(fmt::format("{}: {}", name, firstLine(reader.Warning())));
   for (const auto& m : reader.GetMaterials()) out.materials.push_back(fromMtl(m, name));

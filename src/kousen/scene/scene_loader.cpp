@@ -19,7 +19,7 @@
 #include "kousen/geometry/triangle.h"
 #include "kousen/scene/error.h"
 #include "kousen/scene/json_node.h"
-#include "kousen/scene/obj_reader.h"
+#include "kousen/scene/mesh_file.h"
 
 namespace kousen {
 
@@ -306,11 +306,9 @@ class Loader {
     n.allowKeys({"type", "file", "material", "transform"});
     const JsonNode fileNode = n["file"];
     const std::filesystem::path path = baseDir_ / fileNode.string();
-    ObjMesh obj;
+    MeshFile obj;
     try {
-      if (path.extension() != ".obj" && path.extension() != ".OBJ")
-        throw InputError(fmt::format("'{}' is not an OBJ file (.obj)", path.string()));
-      obj = readObj(path);
+      obj = readMeshFile(path);
     } catch (const InputError& e) {
       fileNode.fail(e.what());
     }
