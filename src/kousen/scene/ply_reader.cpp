@@ -101,6 +101,21 @@ class Body {
     return 0;
   }
   size_t remaining() const { return data_.size() - pos_; }
+  // A list's length, checked against what is left of the file.
+  size_t listLength(const Property& p) {
+    const double n = read(p.countType);
+    if (!(n >= 0) || n > double(remaining()) || n != std::floor(n))
+      fail(fmt::format("a '{}' list claims {} entries", p.name, n));
+    return size_t(n);
+  }
+  // Reads past one value or one whole list.
+  void skip(const Property& p) {
+    if (!p.isList) {
+      read(p.type);
+      return;
+    }
+    for (size_t k = listLength(p); k > 0; --k) read(p.type);
+  }
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(format_ == Format::kAscii ? fmt::format("{}:{}: {}", file_, line_, what)
                                                : fmt::format("{}: byte {}: {}", file_, pos_, what));
@@ -272,12 +287,10 @@ MeshFile readPly(const std::filesystem::path& path) {
       for (uint64_t v = 0; v < e.count; ++v) {
         for (size_t i = 0; i < e.properties.size(); ++i) {
           const Property& p = e.properties[i];
-          if (p.isList) {
-            const double count = body.read(p.countType);
-            for (double k = 0; k < count; ++k) body.read(p.type);
-          } else {
+          if (p.isList)
+            body.skip(p);
+          else
             values[i] = body.read(p.type);
-          }
         }
         const Vec3 pos{float(values[xyz[0]]), float(values[xyz[1]]), float(values[xyz[2]])};
         if (!isFinite(pos)) body.fail(fmt::format("vertex {} has a non-finite coordinate", v));
@@ -299,16 +312,12 @@ MeshFile readPly(const std::filesystem::path& path) {
         ids.clear();
         for (int i = 0; i < int(e.properties.size()); ++i) {
           const Property& p = e.properties[i];
-          if (!p.isList) {
-            body.read(p.type);
+          if (i != list) {
+            body.skip(p);
             continue;
           }
-          const double count = body.read(p.countType);
-          if (!(count >= 0) || count > double(body.remaining()))
-            body.fail(fmt::format("{} {} claims {} indices", e.name, f, count));
-          for (double k = 0; k < count; ++k) {
+          for (size_t k = body.listLength(p); k > 0; --k) {
             const double idx = body.read(p.type);
-            if (i != list) continue;
             if (e.name == "tristrips" && idx == -1) {
               ids.push_back(UINT32_MAX);  // restart
               continue;
@@ -335,16 +344,7 @@ MeshFile readPly(const std::filesystem::path& path) {
       }
     } else {
       for (uint64_t i = 0; i < e.count; ++i)
-        for (const Property& p : e.properties) {
-          if (!p.isList) {
-            body.read(p.type);
-            continue;
-          }
-          const double count = body.read(p.countType);
-          if (!(count >= 0) || count > double(body.remaining()))
-            body.fail(fmt::format("{} {} claims a list of {}", e.name, i, count));
-          for (double k = 0; k < count; ++k) body.read(p.type);
-        }
+        for (const Property& p : e.properties) body.skip(p);
     }
   }
   if (mesh->indices.empty()) throw InputError(fmt::format("{}: contains no triangles", name));
