@@ -12,7 +12,7 @@ packages=(
   clang-format
 )
 if [[ ${1:-} == --bench ]]; then
-  packages+=(povray python3)
+  packages+=(povray python3 libembree-dev)
 fi
 
 missing=()

@@ -5,10 +5,12 @@ add_library(kousen_core
   kousen/geometry/plane.cpp
   kousen/geometry/metaballs.cpp
   kousen/geometry/mesh_shape.cpp
+  kousen/geometry/sphere_mesh.cpp
   kousen/math/polynomial.cpp
   kousen/accel/linear.cpp
   kousen/accel/bvh_tree.cpp
   kousen/accel/bvh.cpp
+  kousen/accel/ray_batch.cpp
   kousen/camera/camera.cpp
   kousen/light/light.cpp
   kousen/scene/scene.cpp

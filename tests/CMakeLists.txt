@@ -18,6 +18,7 @@ add_executable(kousen_tests
   test_bvh.cpp
   test_metaballs.cpp
   test_ply.cpp
+  test_ray_batch.cpp
 )
 target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
 target_compile_definitions(kousen_tests PRIVATE

@@ -9,6 +9,7 @@
 #include "kousen/geometry/mesh_shape.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
+#include "kousen/geometry/sphere_mesh.h"
 #include "kousen/geometry/triangle.h"
 #include "kousen/material/material.h"
 #include "kousen/scene/obj_reader.h"
@@ -218,6 +219,24 @@ TEST(MeshShape, BottomLevelTreeAgreesWithTriangleByTriangle) {
     EXPECT_LT(length(si.p - ray.at(a->t)), 1e-3f) << "ray " << i;
   }
   EXPECT_GT(hits, 2000);
+}
+
+TEST(MeshShape, RaysFromInsideAClosedSphereFarFromTheOriginDoNotEscape) {
+  // A closed tessellated sphere of radius 1 centred at (148376, 1234, −223423), where a float
+  // has only about 0.016 of resolution: every ray from inside must hit it (the issue allows a
+  // leak rate of 2e-5).
+  const Vec3 c{148376, 1234, -223423};
+  const MeshShape sphere(makeSphereMesh(c, 1, 20000));
+  std::mt19937 rng(21);
+  std::normal_distribution<float> g;
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  const int rays = 200000;
+  int escaped = 0;
+  for (int i = 0; i < rays; ++i) {
+    const Ray ray{c + Vec3{u(rng), u(rng), u(rng)}, Vec3{g(rng), g(rng), g(rng)}};
+    escaped += !sphere.intersect(ray);
+  }
+  EXPECT_LE(escaped, int(rays * 2e-5)) << escaped << " of " << rays << " rays escaped";
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 struct CliRun {
   int status;
   std::string err;
+  std::string out;
 };
 
 CliRun kousen(const std::string& args) {
@@ -28,14 +29,18 @@ CliRun kousen(const std::string& args) {
   const fs::path errFile =
       fs::temp_directory_path() /
       ("kousen-cli-stderr-" + std::to_string(::getpid()) + "-" + std::to_string(calls++) + ".txt");
-  const std::string cmd =
-      std::string(KOUSEN_BINARY) + " " + args + " 2>" + errFile.string() + " >/dev/null </dev/null";
+  const fs::path outFile = errFile.string() + ".out";
+  const std::string cmd = std::string(KOUSEN_BINARY) + " " + args + " 2>" + errFile.string() +
+                          " >" + outFile.string() + " </dev/null";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(errFile);
   std::stringstream ss;
   ss << in.rdbuf();
+  std::stringstream out;
+  out << std::ifstream(outFile).rdbuf();
   fs::remove(errFile);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+  fs::remove(outFile);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str(), out.str()};
 }
 
 fs::path temp(const std::string& name) { return fs::temp_directory_path() / name; }
@@ -148,6 +153,26 @@ TEST(Cli, ExponentialRayTreeIsCutAndReported) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("ray-tree budget"), std::string::npos) << r.err;
   EXPECT_GT(nlohmann::json::parse(std::ifstream(stats))["truncated_ray_trees"], 0);
+}
+
+TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
+  const std::string mesh = std::string(KOUSEN_SOURCE_DIR) + "/scenes/models/cornell_box.obj";
+  const fs::path rays = temp("kousen-cli.rays"), hits = temp("kousen-cli.hits");
+  ASSERT_EQ(kousen("rays " + mesh + " --kind primary -n 1000 -o " + rays.string()).status, 0);
+  EXPECT_EQ(fs::file_size(rays), 16u + 1000 * 32);
+  const CliRun r =
+      kousen("trace " + mesh + " " + rays.string() + " --reps 3 --threads 2 -o " + hits.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"build_ms", "rays", "reps", "median_s", "mrays_per_s", "hits", "bvh_bytes"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["rays"], 1000);
+  EXPECT_EQ(j["reps"], 3);
+  EXPECT_GT(j["hits"], 300);  // the box fills much of the camera's view
+  EXPECT_EQ(fs::file_size(hits), 16u + 1000 * 16);
+  EXPECT_EQ(kousen("trace " + mesh + " " + mesh).status, 2);  // not a rays file
+  EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
 }
 
 }  // namespace

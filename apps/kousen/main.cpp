@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "render_command.h"
+#include "trace_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Kousen: a CPU ray tracer. See docs/scene-format.md for the scene format."};
@@ -29,11 +30,36 @@ int main(int argc, char** argv) {
   render->add_option("--stats", o.statsFile, "Write render statistics as JSON to this file");
   render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
 
+  kousen::TraceOptions t;
+  CLI::App* trace = app.add_subcommand(
+      "trace", "Trace a ray batch against a mesh (../shared/formats/rays.md) and time it");
+  trace->add_option("mesh", t.mesh, "Mesh file (.obj, .ply)")->required();
+  trace->add_option("rays", t.rays, "Ray batch (.rays)")->required();
+  trace->add_option("-o,--output", t.hits, "Write the answers (.hits)");
+  trace->add_option("--threads", t.threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 4096));
+  trace->add_option("--reps", t.reps, "Trace the batch this many times; the median is reported")
+      ->check(CLI::Range(1, 1000));
+  trace->add_flag("--occluded", t.occluded, "Any-hit (shadow) queries instead of closest hits");
+
+  kousen::RaysOptions r;
+  CLI::App* rays = app.add_subcommand("rays", "Make a ray batch for a mesh");
+  rays->add_option("mesh", r.mesh, "Mesh file (.obj, .ply)")->required();
+  rays->add_option("--kind", r.kind, "Which rays")
+      ->required()
+      ->check(CLI::IsMember({"primary", "diffuse", "random", "shadow"}));
+  rays->add_option("-n,--count", r.count, "How many")
+      ->check(CLI::Range(uint64_t(1), uint64_t(1) << 28));
+  rays->add_option("--seed", r.seed, "Seed");
+  rays->add_option("-o,--output", r.output, "Output batch (.rays)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int status = app.exit(e);
     return status == 0 ? 0 : 2;
   }
+  if (trace->parsed()) return kousen::runTrace(t);
+  if (rays->parsed()) return kousen::runRays(r);
   return kousen::runRender(o);
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "exit_status.h"
 #include "kousen/image/image_io.h"
 #include "kousen/render/aov.h"
 #include "kousen/render/renderer.h"
@@ -56,7 +57,7 @@ nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double sec
 }  // namespace
 
 int runRender(const RenderOptions& o) {
-  try {
+  return withExitStatus([&] {
     std::optional<Aov> aov;
     if (!o.aov.empty()) aov = parseAov(o.aov);  // CLI11 already checked the name
     const std::filesystem::path output =
@@ -110,13 +111,7 @@ int runRender(const RenderOptions& o) {
                    double(result.rays.total()) * 1e-6,
                    seconds > 0 ? double(result.rays.total()) / seconds * 1e-6 : 0.0);
     return 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "kousen: error: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "kousen: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace kousen

@@ -22,7 +22,56 @@ void checkReadableFile(const std::filesystem::path& path, const char* what) {
         fmt::format("{}: cannot read {}: {}", path.string(), what, std::strerror(errno)));
 }
 
+namespace {
+
+// Appends `part` to `all`, renumbering its vertices and materials.
+void append(MeshFile& all, MeshFile&& part) {
+  if (!all.mesh) {
+    all = std::move(part);
+    return;
+  }
+  TriangleMesh& a = *all.mesh;
+  const TriangleMesh& b = *part.mesh;
+  // Normals and uv survive only if every part has them.
+  if (a.normals.size() != a.positions.size() || b.normals.size() != b.positions.size())
+    a.normals.clear();
+  else
+    a.normals.insert(a.normals.end(), b.normals.begin(), b.normals.end());
+  if (a.uvs.size() != a.positions.size() || b.uvs.size() != b.positions.size())
+    a.uvs.clear();
+  else
+    a.uvs.insert(a.uvs.end(), b.uvs.begin(), b.uvs.end());
+  const uint32_t base = uint32_t(a.positions.size());
+  a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
+  for (uint32_t i : b.indices) a.indices.push_back(base + i);
+  const int materialBase = int(all.materials.size());
+  for (int m : part.triangleMaterial) all.triangleMaterial.push_back(m < 0 ? m : m + materialBase);
+  all.materials.insert(all.materials.end(), part.materials.begin(), part.materials.end());
+  all.warnings.insert(all.warnings.end(), part.warnings.begin(), part.warnings.end());
+}
+
+}  // namespace
+
 MeshFile readMeshFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    // A folder of parts (such as a scene exported as one PLY per object): all of them, in
+    // file-name order, as one mesh.
+    std::vector<std::filesystem::path> parts;
+    for (const auto& entry : std::filesystem::directory_iterator(path)) {
+      std::string ext = entry.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
+      if (entry.is_regular_file() && (ext == ".obj" || ext == ".ply"))
+        parts.push_back(entry.path());
+    }
+    if (parts.empty())
+      throw InputError(fmt::format("{}: a folder with no .obj or .ply files", path.string()));
+    std::sort(parts.begin(), parts.end());
+    MeshFile all;
+    for (const auto& p : parts) append(all, readMeshFile(p));
+    return all;
+  }
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });

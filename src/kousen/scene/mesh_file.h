@@ -20,8 +20,9 @@ struct MeshFile {
   std::vector<std::string> warnings;
 };
 
-// By extension: .obj (with its MTL), .ply (ascii or binary). Throws InputError naming the
-// file and the place on anything missing, unreadable or malformed.
+// By extension: .obj (with its MTL), .ply (ascii or binary); a folder: every .obj and .ply in
+// it, in file-name order, as one mesh. Throws InputError naming the file and the place on
+// anything missing, unreadable or malformed.
 MeshFile readMeshFile(const std::filesystem::path& path);
 
 // The checks every reader makes before parsing: the path names a readable regular file.

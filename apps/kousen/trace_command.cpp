@@ -1,0 +1,75 @@
+#include "trace_command.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "exit_status.h"
+#include "kousen/accel/ray_batch.h"
+#include "kousen/scene/mesh_file.h"
+
+namespace kousen {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int runTrace(const TraceOptions& o) {
+  return withExitStatus([&] {
+    const MeshFile file = readMeshFile(o.mesh);
+    const std::vector<RayRecord> rays = readRays(o.rays);
+    const auto buildStart = std::chrono::steady_clock::now();
+    const MeshShape mesh(file.mesh);
+    const double buildSeconds = secondsSince(buildStart);
+    const int threads =
+        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<double> times;
+    std::vector<HitRecord> hits;
+    for (int rep = 0; rep < o.reps; ++rep) {
+      const auto start = std::chrono::steady_clock::now();
+      hits = traceBatch(mesh, rays, o.occluded, threads);
+      times.push_back(secondsSince(start));
+    }
+    std::sort(times.begin(), times.end());
+    const double median = times[times.size() / 2];
+    if (!o.hits.empty()) writeHits(o.hits, hits);
+    const size_t hitCount = size_t(std::count_if(
+        hits.begin(), hits.end(), [](const HitRecord& h) { return h.prim != kMissPrim; }));
+    const nlohmann::json line = {
+        {"build_ms", buildSeconds * 1e3},
+        {"rays", rays.size()},
+        {"reps", o.reps},
+        {"median_s", median},
+        {"mrays_per_s", median > 0 ? double(rays.size()) / median * 1e-6 : 0.0},
+        {"hits", hitCount},
+        {"bvh_bytes", mesh.memoryBytes()},
+        {"triangles", file.mesh->triangleCount()},
+        {"threads", threads},
+        {"occluded", o.occluded}};
+    std::printf("%s\n", line.dump().c_str());
+    return 0;
+  });
+}
+
+int runRays(const RaysOptions& o) {
+  return withExitStatus([&] {
+    const BatchKind kind = o.kind == "primary"   ? BatchKind::kPrimary
+                           : o.kind == "diffuse" ? BatchKind::kDiffuse
+                           : o.kind == "random"  ? BatchKind::kRandom
+                                                 : BatchKind::kShadow;
+    const MeshShape mesh(readMeshFile(o.mesh).mesh);
+    const std::vector<RayRecord> rays = makeBatch(mesh, kind, o.count, o.seed);
+    writeRays(o.output, rays);
+    std::fprintf(stderr, "kousen: wrote %zu %s rays to %s\n", rays.size(), o.kind.c_str(),
+                 o.output.c_str());
+    return 0;
+  });
+}
+
+}  // namespace kousen

@@ -1,0 +1,146 @@
+// The reference tracer for bench/embree_compare.sh: the same mesh file (read by Kousen's own
+// readers, so both see the same triangles in the same order) and the same .rays batch, traced
+// by Intel Embree 3 (rtcIntersect1 / rtcOccluded1, default build quality), answering in the
+// same .hits format and printing the same JSON line as `kousen trace`. Embree is a benchmark
+// reference only; nothing in Kousen's renderer uses it.
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "kousen/accel/ray_batch.h"
+#include "kousen/scene/mesh_file.h"
+
+using namespace kousen;
+
+namespace {
+
+std::atomic<int64_t> liveBytes{0}, peakBytes{0};
+
+bool trackMemory(void*, ssize_t bytes, bool) {
+  const int64_t now = liveBytes += bytes;
+  int64_t peak = peakBytes;
+  while (now > peak && !peakBytes.compare_exchange_weak(peak, now)) {
+  }
+  return true;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr,
+                 "usage: embree_trace MESH RAYS [-o HITS] [--threads N] [--reps R] [--occluded]\n");
+    return 2;
+  }
+  std::string hitsPath;
+  int threads = 0, reps = 1;
+  bool occluded = false;
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc)
+      hitsPath = argv[++i];
+    else if (a == "--threads" && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else if (a == "--reps" && i + 1 < argc)
+      reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--occluded")
+      occluded = true;
+    else
+      return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
+  }
+  const MeshFile file = readMeshFile(argv[1]);
+  const TriangleMesh& mesh = *file.mesh;
+  const std::vector<RayRecord> rays = readRays(argv[2]);
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  threads = arena.max_concurrency();
+
+  const std::string config = "threads=" + std::to_string(threads);
+  RTCDevice device = rtcNewDevice(config.c_str());
+  rtcSetDeviceMemoryMonitorFunction(device, trackMemory, nullptr);
+  const int64_t before = liveBytes;
+  const auto buildStart = std::chrono::steady_clock::now();
+  RTCScene scene = rtcNewScene(device);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                        mesh.positions.size()));
+  for (size_t i = 0; i < mesh.positions.size(); ++i) std::memcpy(v + 3 * i, &mesh.positions[i], 12);
+  auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                             RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
+                                                             mesh.triangleCount()));
+  std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+  arena.execute([&] { rtcCommitScene(scene); });
+  const double buildSeconds = secondsSince(buildStart);
+  // The vertex and index copies are the mesh, not the BVH: count what the build added.
+  const int64_t bvhBytes =
+      liveBytes - before - int64_t(mesh.positions.size() * 12 + mesh.indices.size() * 4);
+
+  std::vector<HitRecord> hits(rays.size());
+  std::vector<double> times;
+  for (int rep = 0; rep < reps; ++rep) {
+    const auto start = std::chrono::steady_clock::now();
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 1024),
+                        [&](const tbb::blocked_range<size_t>& r) {
+                          RTCIntersectContext ctx;
+                          rtcInitIntersectContext(&ctx);
+                          for (size_t i = r.begin(); i != r.end(); ++i) {
+                            const RayRecord& q = rays[i];
+                            RTCRayHit rh;
+                            rh.ray = {q.ox, q.oy, q.oz,   q.tmin,      q.dx, q.dy,
+                                      q.dz, 0,    q.tmax, 0xFFFFFFFFu, 0,    0};
+                            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                            HitRecord& h = hits[i];
+                            h = {INFINITY, kMissPrim, 0, 0};
+                            if (occluded) {
+                              rtcOccluded1(scene, &ctx, &rh.ray);
+                              if (rh.ray.tfar == -INFINITY) h = {0, kOccludedPrim, 0, 0};
+                            } else {
+                              rtcIntersect1(scene, &ctx, &rh);
+                              if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
+                                h = {rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v};
+                            }
+                          }
+                        });
+    });
+    times.push_back(secondsSince(start));
+  }
+  std::sort(times.begin(), times.end());
+  const double median = times[times.size() / 2];
+  if (!hitsPath.empty()) writeHits(hitsPath, hits);
+  const size_t hitCount = size_t(std::count_if(
+      hits.begin(), hits.end(), [](const HitRecord& h) { return h.prim != kMissPrim; }));
+  const nlohmann::json line = {{"build_ms", buildSeconds * 1e3},
+                               {"rays", rays.size()},
+                               {"reps", reps},
+                               {"median_s", median},
+                               {"mrays_per_s", double(rays.size()) / median * 1e-6},
+                               {"hits", hitCount},
+                               {"bvh_bytes", bvhBytes},
+                               {"peak_bytes", int64_t(peakBytes)},
+                               {"triangles", mesh.triangleCount()},
+                               {"threads", threads},
+                               {"occluded", occluded}};
+  std::printf("%s\n", line.dump().c_str());
+  rtcReleaseScene(scene);
+  rtcReleaseDevice(device);
+  return 0;
+}

@@ -1,0 +1,194 @@
+#include "kousen/accel/ray_batch.h"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+
+#include "kousen/geometry/spawn.h"
+#include "kousen/math/hash.h"
+#include "kousen/scene/error.h"
+#include "kousen/scene/mesh_file.h"
+#include "kousen/util/atomic_file.h"
+
+namespace kousen {
+
+namespace {
+
+template <class Record>
+std::vector<Record> readRecords(const std::filesystem::path& path, const char magic[8]) {
+  checkReadableFile(path, "ray batch");
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const uint64_t size = uint64_t(in.tellg());
+  in.seekg(0);
+  char head[8] = {};
+  uint64_t count = 0;
+  in.read(head, 8);
+  in.read(reinterpret_cast<char*>(&count), 8);
+  if (!in || std::memcmp(head, magic, 8) != 0)
+    throw InputError(fmt::format("{}: not a {:.8} file (bad magic)", path.string(), magic));
+  if (count != (size - 16) / sizeof(Record) || (size - 16) % sizeof(Record) != 0)
+    throw InputError(fmt::format("{}: claims {} records, but its {} bytes hold {}", path.string(),
+                                 count, size, (size - 16) / sizeof(Record)));
+  std::vector<Record> records(count);
+  in.read(reinterpret_cast<char*>(records.data()), std::streamsize(count * sizeof(Record)));
+  if (!in) throw InputError(fmt::format("{}: truncated", path.string()));
+  return records;
+}
+
+template <class Record>
+void writeRecords(const std::filesystem::path& path, const char magic[8],
+                  const std::vector<Record>& records) {
+  replaceAtomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    const uint64_t count = records.size();
+    out.write(magic, 8);
+    out.write(reinterpret_cast<const char*>(&count), 8);
+    out.write(reinterpret_cast<const char*>(records.data()),
+              std::streamsize(count * sizeof(Record)));
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
+  });
+}
+
+bool finite(const RayRecord& r) {
+  return std::isfinite(r.ox) && std::isfinite(r.oy) && std::isfinite(r.oz) && std::isfinite(r.dx) &&
+         std::isfinite(r.dy) && std::isfinite(r.dz) && std::isfinite(r.tmin) && !std::isnan(r.tmax);
+}
+
+// Our rays start at t = 0: a ray starting at tmin > 0 is moved there (the answer's t is then
+// shifted back).
+Ray toRay(const RayRecord& r) {
+  const Vec3 o{r.ox, r.oy, r.oz}, d{r.dx, r.dy, r.dz};
+  if (r.tmin > 0) return {o + d * r.tmin, d, r.tmax - r.tmin};
+  return {o, d, r.tmax};
+}
+
+}  // namespace
+
+std::vector<RayRecord> readRays(const std::filesystem::path& path) {
+  return readRecords<RayRecord>(path, "RAYS0001");
+}
+void writeRays(const std::filesystem::path& path, const std::vector<RayRecord>& rays) {
+  writeRecords(path, "RAYS0001", rays);
+}
+std::vector<HitRecord> readHits(const std::filesystem::path& path) {
+  return readRecords<HitRecord>(path, "HITS0001");
+}
+void writeHits(const std::filesystem::path& path, const std::vector<HitRecord>& hits) {
+  writeRecords(path, "HITS0001", hits);
+}
+
+std::vector<HitRecord> traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays,
+                                  bool occlusion, int threads) {
+  std::vector<HitRecord> hits(rays.size());
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 1024),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t i = range.begin(); i != range.end(); ++i) {
+                          HitRecord& h = hits[i];
+                          h = {kInfinity, kMissPrim, 0, 0};
+                          const RayRecord& r = rays[i];
+                          if (!finite(r) || !(r.tmax > r.tmin)) continue;
+                          const Ray ray = toRay(r);
+                          if (occlusion) {
+                            if (mesh.occluded(ray)) h = {0, kOccludedPrim, 0, 0};
+                          } else if (auto sh = mesh.intersect(ray)) {
+                            h = {sh->t + std::max(0.0f, r.tmin), sh->index, sh->u, sh->v};
+                          }
+                        }
+                      });
+  });
+  return hits;
+}
+
+bool hitsAgree(const HitRecord& a, const HitRecord& b) {
+  const bool aHit = a.prim != kMissPrim, bHit = b.prim != kMissPrim;
+  if (aHit != bHit) return false;
+  if (!aHit) return true;
+  if ((a.prim == kOccludedPrim) != (b.prim == kOccludedPrim)) return false;
+  return a.prim == kOccludedPrim ||
+         std::abs(a.t - b.t) <= 1e-4f * std::max(std::abs(a.t), std::abs(b.t));
+}
+
+std::vector<RayRecord> makeBatch(const MeshShape& mesh, BatchKind kind, size_t count,
+                                 uint64_t seed) {
+  const Bounds3 box = mesh.bounds();
+  const Vec3 centre = (box.lo + box.hi) * 0.5f, extent = box.hi - box.lo;
+  const float radius = 0.5f * length(extent);
+  auto uniform = [&](size_t i, int dim) {
+    return toUnitFloat(hashCombine(hashCombine(seed, i), uint64_t(dim)));
+  };
+  std::vector<RayRecord> rays;
+  rays.reserve(count);
+  auto push = [&](const Vec3& o, const Vec3& d, float tmax) {
+    rays.push_back({o.x, o.y, o.z, 0, d.x, d.y, d.z, tmax});
+  };
+  if (kind == BatchKind::kRandom) {
+    for (size_t i = 0; i < count; ++i) {
+      const Vec3 o =
+          centre + (Vec3{uniform(i, 0), uniform(i, 1), uniform(i, 2)} - Vec3{0.5f}) * extent * 1.2f;
+      const float z = 1 - 2 * uniform(i, 3), phi = 2 * std::numbers::pi_v<float> * uniform(i, 4);
+      const float s = std::sqrt(std::max(0.0f, 1 - z * z));
+      push(o, {s * std::cos(phi), s * std::sin(phi), z}, kInfinity);
+    }
+    return rays;
+  }
+  // A camera 2.5 radii away, from above and to the side, seeing the whole box.
+  const Vec3 eye = centre + normalize(Vec3{1, 0.6f, 1.4f}) * (2.5f * radius);
+  const Vec3 w = normalize(centre - eye), u = normalize(cross(w, Vec3{0, 1, 0})), v = cross(u, w);
+  const size_t side = size_t(std::ceil(std::sqrt(double(count))));
+  const float half = std::tan(std::asin(1 / 2.5f)) * 1.05f;
+  // Pixel centres first; later passes (for bounces, when too few rays hit) jitter.
+  auto primary = [&](size_t i, size_t pass = 0) {
+    const size_t key = i + pass * side * side;
+    const float jx = pass ? uniform(key, 7) : 0.5f, jy = pass ? uniform(key, 8) : 0.5f;
+    const float x = (float(i % side) + jx) / float(side) * 2 - 1;
+    const float y = 1 - (float(i / side) + jy) / float(side) * 2;
+    return Ray{eye, normalize(w + u * (x * half) + v * (y * half)), kInfinity};
+  };
+  if (kind == BatchKind::kPrimary) {
+    for (size_t i = 0; i < count; ++i) {
+      const Ray r = primary(i);
+      push(r.o, r.d, kInfinity);
+    }
+    return rays;
+  }
+  // Bounces and shadow rays start where primary rays hit: walk the camera grid (over again,
+  // with fresh jitter, if too few hit) until `count` are made.
+  const Vec3 light = centre + Vec3{0.3f, 1.5f, 0.2f} * (2 * radius);
+  for (size_t i = 0, pass = 0; rays.size() < count && pass < 64; ++i) {
+    if (i == side * side) i = 0, ++pass;
+    const Ray r = primary(i, pass);
+    const auto hit = mesh.intersect(r);
+    if (!hit) continue;
+    SurfaceInteraction si = mesh.surface(r, *hit);
+    si.ng = faceForward(si.ng, -r.d);
+    if (kind == BatchKind::kShadow) {
+      const Ray s = spawnRayTo(si, light);
+      push(s.o, s.d, s.tMax);
+      continue;
+    }
+    // Cosine-distributed about the (front-facing) normal, by Malley's method.
+    const size_t key = i + pass * side * side;
+    const float r1 = uniform(key, 5), r2 = uniform(key, 6);
+    const float rr = std::sqrt(r1), phi = 2 * std::numbers::pi_v<float> * r2;
+    const Vec3 n = si.ng;
+    const Vec3 t =
+        normalize(std::abs(n.x) > 0.9f ? cross(n, Vec3{0, 1, 0}) : cross(n, Vec3{1, 0, 0}));
+    const Vec3 b = cross(n, t);
+    const Vec3 d =
+        t * (rr * std::cos(phi)) + b * (rr * std::sin(phi)) + n * std::sqrt(std::max(0.0f, 1 - r1));
+    const Ray s = spawnRay(si, d);
+    push(s.o, s.d, kInfinity);
+  }
+  return rays;
+}
+
+}  // namespace kousen
