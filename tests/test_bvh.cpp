@@ -178,6 +178,25 @@ TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
   const BvhAggregate bvh(prims);
   expectInvariants(bvh, prims.size());
   expectAgreement(prims, 8, 1500);
+  // And the mesh as one shape with its four-wide tree: the same nearest t, ray by ray.
+  const MeshShape shape(obj.mesh);
+  const LinearAggregate reference(prims);
+  std::mt19937 rng(31);
+  std::normal_distribution<float> g;
+  int hits = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const Vec3 o = Vec3{g(rng), g(rng), g(rng)} * 8.0f;
+    const Ray ray{o, (i % 2 ? Vec3{g(rng), g(rng), g(rng)} : Vec3{g(rng), 6 + g(rng), g(rng)} - o)};
+    const auto a = shape.intersect(ray);
+    const auto b = reference.intersect(ray);
+    ASSERT_EQ(bool(a), bool(b)) << "ray " << i;
+    EXPECT_EQ(shape.occluded(ray), bool(b)) << "ray " << i;
+    if (a) {
+      ++hits;
+      EXPECT_EQ(a->t, b->shapeHit.t) << "ray " << i;
+    }
+  }
+  EXPECT_GT(hits, 200);
 }
 
 TEST(MeshShape, BottomLevelTreeAgreesWithTriangleByTriangle) {

@@ -8,8 +8,7 @@ namespace kousen {
 namespace {
 
 constexpr int kBins = 16;
-constexpr size_t kMaxLeaf = 8;
-constexpr float kTraversalCost = 1.0f;  // relative to one item test
+constexpr float kTraversalCost = 1.0f;  // relative to one test of an item (or packet)
 // Below this depth SAH splits as it likes; deeper, splits are by count (depth then grows only
 // by log2 of what is left), so the traversal stack can never overflow.
 constexpr size_t kMaxSahDepth = 64;
@@ -30,7 +29,7 @@ struct BvhTree::Item {
   uint32_t index;
 };
 
-BvhTree::BvhTree(const std::vector<Bounds3>& boxes) {
+BvhTree::BvhTree(const std::vector<Bounds3>& boxes, const Options& options) : options_(options) {
   if (boxes.empty()) return;
   std::vector<Item> items;
   items.reserve(boxes.size());
@@ -43,7 +42,8 @@ BvhTree::BvhTree(const std::vector<Bounds3>& boxes) {
   const float rootArea = area(nodes_[0].bounds);
   for (const Node& n : nodes_) {
     const double rel = rootArea > 0 ? area(n.bounds) / rootArea : 1;
-    stats_.sahCost += rel * (n.count ? n.count : kTraversalCost);
+    stats_.sahCost += rel * (n.count ? double((n.count + options_.packet - 1) / options_.packet)
+                                     : kTraversalCost);
   }
 }
 
@@ -65,6 +65,7 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
   };
   if (n == 1) return makeLeaf();
 
+  auto tests = [&](size_t items) { return float((items + options_.packet - 1) / options_.packet); };
   // Binned SAH over the centroid bounds on every axis.
   int bestAxis = -1, bestSplit = 0;
   float bestCost = kInfinity;
@@ -88,21 +89,21 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
     for (int b = 0; b < kBins - 1; ++b) {
       acc = merge(acc, binBounds[b]);
       count += binCount[b];
-      leftCost[b] = area(acc) * float(count);
+      leftCost[b] = area(acc) * tests(count);
     }
     acc = {};
     count = 0;
     for (int b = kBins - 1; b > 0; --b) {
       acc = merge(acc, binBounds[b]);
       count += binCount[b];
-      const float cost = leftCost[b - 1] + area(acc) * float(count);
+      const float cost = leftCost[b - 1] + area(acc) * tests(count);
       if (cost < bestCost) bestCost = cost, bestAxis = axis, bestSplit = b;
     }
   }
 
   size_t mid;
   if (bestAxis < 0 || depth >= kMaxSahDepth) {  // no SAH split (all centroids equal), or too deep
-    if (n <= kMaxLeaf) return makeLeaf();
+    if (n <= options_.maxLeaf) return makeLeaf();
     bestAxis = bestAxis < 0 ? 0 : bestAxis;
     mid = begin + n / 2;
     std::nth_element(
@@ -110,7 +111,7 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
         [&](const Item& a, const Item& b) { return a.centroid[bestAxis] < b.centroid[bestAxis]; });
   } else {
     const float splitCost = kTraversalCost + bestCost / std::max(area(bounds), 1e-30f);
-    if (n <= kMaxLeaf && float(n) <= splitCost) return makeLeaf();
+    if (n <= options_.maxLeaf && tests(n) <= splitCost) return makeLeaf();
     auto it = std::partition(items.begin() + begin, items.begin() + end,
                              [&](const Item& item) { return binOf(item, bestAxis) < bestSplit; });
     mid = size_t(it - items.begin());

@@ -25,8 +25,16 @@ class BvhTree {
     double sahCost = 0;  // expected cost of a ray through the root, in item tests
   };
 
+  struct Options {
+    size_t maxLeaf = 8;
+    // Items are tested this many at a time (SIMD packets): the SAH then counts a leaf of n
+    // items as ⌈n / packet⌉ tests, and prefers leaves that fill their packets.
+    size_t packet = 1;
+  };
+
   BvhTree() = default;
-  explicit BvhTree(const std::vector<Bounds3>& boxes);
+  explicit BvhTree(const std::vector<Bounds3>& boxes) : BvhTree(boxes, Options{}) {}
+  BvhTree(const std::vector<Bounds3>& boxes, const Options& options);
 
   const std::vector<Node>& nodes() const { return nodes_; }
   // Leaves refer to slots of this array, which holds indices into the boxes given to the build.
@@ -49,6 +57,7 @@ class BvhTree {
   std::vector<Node> nodes_;
   std::vector<uint32_t> order_;
   Stats stats_;
+  Options options_;
 };
 
 // Slab test: the entry distance if the ray crosses the box before tMax, else +inf. The exit is
