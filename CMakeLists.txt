@@ -11,6 +11,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(KOUSEN_WERROR "Treat warnings as errors" OFF)
+set(KOUSEN_SANITIZE "" CACHE STRING "Build with these sanitizers, e.g. address,undefined or thread")
 option(KOUSEN_BUILD_TESTS "Build the test suite" ON)
 option(KOUSEN_BUILD_BENCH "Build the benchmarks" ON)
 
@@ -21,6 +22,10 @@ add_compile_options(-Wall -Wextra)
 add_compile_options(-ffp-contract=off)
 if(KOUSEN_WERROR)
   add_compile_options(-Werror)
+endif()
+if(KOUSEN_SANITIZE)
+  add_compile_options(-fsanitize=${KOUSEN_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${KOUSEN_SANITIZE})
 endif()
 # The build runs where it is used, so tune for this machine.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")

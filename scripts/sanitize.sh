@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The test suite under sanitizers: AddressSanitizer + UndefinedBehaviorSanitizer over all of
+# it, ThreadSanitizer over the tests that run threads. Separate build folders; part of CI.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/setup.sh
+KOUSEN_BUILD_DIR=build-asan ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DKOUSEN_SANITIZE=address,undefined -DKOUSEN_BUILD_BENCH=OFF -DKOUSEN_WERROR=ON
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+KOUSEN_BUILD_DIR=build-tsan ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DKOUSEN_SANITIZE=thread -DKOUSEN_BUILD_BENCH=OFF -DKOUSEN_WERROR=ON
+TSAN_OPTIONS=halt_on_error=1 \
+  ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" -R 'Render|Cli|RayBatch|ExampleScenes'
