@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test suite under sanitizers: AddressSanitizer + UndefinedBehaviorSanitizer over all of
-# it, ThreadSanitizer over the tests that run threads. Separate build folders; part of CI.
+# it, ThreadSanitizer over the tests that run threads (whose parallel loops then use
+# std::thread: see src/kousen/util/parallel.h). Separate build folders; part of CI.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
@@ -11,4 +12,4 @@ ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 KOUSEN_BUILD_DIR=build-tsan ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DKOUSEN_SANITIZE=thread -DKOUSEN_BUILD_BENCH=OFF -DKOUSEN_WERROR=ON
 TSAN_OPTIONS=halt_on_error=1 \
-  ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" -R 'Render|Cli|RayBatch|ExampleScenes'
+  ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" -R 'Render|Cli|RayBatch|ExampleScenes|Metaballs'

@@ -26,8 +26,12 @@ add_library(kousen_core
   kousen/render/renderer.cpp
   kousen/image/image_io.cpp
   kousen/util/atomic_file.cpp
+  kousen/util/parallel.cpp
 )
 target_include_directories(kousen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kousen_core
   PUBLIC nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE TBB::tbb tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG)
+if(KOUSEN_SANITIZE MATCHES "thread")
+  target_compile_definitions(kousen_core PRIVATE KOUSEN_PARALLEL_STD_THREADS)
+endif()

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "exit_status.h"
 #include "kousen/image/image_io.h"
@@ -16,6 +15,7 @@
 #include "kousen/scene/error.h"
 #include "kousen/scene/scene_loader.h"
 #include "kousen/util/atomic_file.h"
+#include "kousen/util/parallel.h"
 #include "progress.h"
 
 namespace kousen {
@@ -74,9 +74,7 @@ int runRender(const RenderOptions& o) {
     if (o.maxDepth) s.maxDepth = *o.maxDepth;
     if (o.seed) s.seed = *o.seed;
 
-    const RenderJob job{
-        s.width, s.height, s.spp, s.seed,
-        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()))};
+    const RenderJob job{s.width, s.height, s.spp, s.seed, workerCount(o.threads)};
     const Camera camera = scene.camera.make(s.width, s.height);
     std::unique_ptr<Integrator> integrator;
     if (aov)

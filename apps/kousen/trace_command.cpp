@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "exit_status.h"
 #include "kousen/accel/ray_batch.h"
 #include "kousen/scene/mesh_file.h"
+#include "kousen/util/parallel.h"
 
 namespace kousen {
 
@@ -27,8 +27,7 @@ int runTrace(const TraceOptions& o) {
     const auto buildStart = std::chrono::steady_clock::now();
     const MeshShape mesh(file.mesh);
     const double buildSeconds = secondsSince(buildStart);
-    const int threads =
-        o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = workerCount(o.threads);
     std::vector<double> times;
     std::vector<HitRecord> hits;
     for (int rep = 0; rep < o.reps; ++rep) {

@@ -1,9 +1,6 @@
 #include "kousen/accel/ray_batch.h"
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <cstring>
@@ -15,6 +12,7 @@
 #include "kousen/scene/error.h"
 #include "kousen/scene/mesh_file.h"
 #include "kousen/util/atomic_file.h"
+#include "kousen/util/parallel.h"
 
 namespace kousen {
 
@@ -87,23 +85,19 @@ void writeHits(const std::filesystem::path& path, const std::vector<HitRecord>& 
 std::vector<HitRecord> traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays,
                                   bool occlusion, int threads) {
   std::vector<HitRecord> hits(rays.size());
-  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 1024),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        for (size_t i = range.begin(); i != range.end(); ++i) {
-                          HitRecord& h = hits[i];
-                          h = {kInfinity, kMissPrim, 0, 0};
-                          const RayRecord& r = rays[i];
-                          if (!finite(r) || !(r.tmax > r.tmin)) continue;
-                          const Ray ray = toRay(r);
-                          if (occlusion) {
-                            if (mesh.occluded(ray)) h = {0, kOccludedPrim, 0, 0};
-                          } else if (auto sh = mesh.intersect(ray)) {
-                            h = {sh->t + std::max(0.0f, r.tmin), sh->index, sh->u, sh->v};
-                          }
-                        }
-                      });
+  parallelFor(rays.size(), 1024, threads, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i != end; ++i) {
+      HitRecord& h = hits[i];
+      h = {kInfinity, kMissPrim, 0, 0};
+      const RayRecord& r = rays[i];
+      if (!finite(r) || !(r.tmax > r.tmin)) continue;
+      const Ray ray = toRay(r);
+      if (occlusion) {
+        if (mesh.occluded(ray)) h = {0, kOccludedPrim, 0, 0};
+      } else if (auto sh = mesh.intersect(ray)) {
+        h = {sh->t + std::max(0.0f, r.tmin), sh->index, sh->u, sh->v};
+      }
+    }
   });
   return hits;
 }

@@ -1,13 +1,10 @@
 #include "kousen/render/renderer.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <mutex>
 
 #include "kousen/math/hash.h"
 #include "kousen/render/pixel_sampler.h"
+#include "kousen/util/parallel.h"
 
 namespace kousen {
 
@@ -38,12 +35,8 @@ RenderResult render(const Camera& camera, const Integrator& integrator, const Re
     result.rays += counts;
   };
 
-  tbb::task_arena arena(job.threads > 0 ? job.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1),
-                      [&](const tbb::blocked_range<int>& r) {
-                        for (int t = r.begin(); t != r.end(); ++t) renderTile(t);
-                      });
+  parallelFor(size_t(tilesX) * size_t(tilesY), 1, job.threads, [&](size_t begin, size_t end) {
+    for (size_t t = begin; t != end; ++t) renderTile(int(t));
   });
   return result;
 }

@@ -1,0 +1,18 @@
+#pragma once
+
+#include <cstddef>
+#include <functional>
+
+namespace kousen {
+
+// Runs body(begin, end) over [0, n) in chunks of `grain`, handed out dynamically to `threads`
+// workers (0: one per hardware thread). oneTBB does the scheduling; in ThreadSanitizer builds
+// plain std::threads do (Debian's libtbb is not instrumented, so TSan would report TBB's own
+// synchronisation as races and hide ours).
+void parallelFor(size_t n, size_t grain, int threads,
+                 const std::function<void(size_t begin, size_t end)>& body);
+
+// The number of workers parallelFor uses for `threads`.
+int workerCount(int threads);
+
+}  // namespace kousen
