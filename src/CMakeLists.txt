@@ -24,6 +24,8 @@ add_library(kousen_core
   kousen/render/aov.cpp
   kousen/render/pixel_sampler.cpp
   kousen/render/renderer.cpp
+  kousen/render/film.cpp
+  kousen/render/checkpoint.cpp
   kousen/image/image_io.cpp
   kousen/util/atomic_file.cpp
   kousen/util/parallel.cpp

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -173,6 +174,75 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   EXPECT_EQ(fs::file_size(hits), 16u + 1000 * 16);
   EXPECT_EQ(kousen("trace " + mesh + " " + mesh).status, 2);  // not a rays file
   EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
+}
+
+// A real render process, signalled: it must stop promptly, save every finished sample, and a
+// resume from its checkpoint must give the uninterrupted image bit for bit.
+struct Signalled {
+  int status;
+  std::string err;
+};
+
+Signalled renderAndSignal(const std::string& args, const char* signals, double after) {
+  const fs::path err = temp("kousen-signal-" + std::to_string(::getpid()) + ".txt");
+  const fs::path status = err.string() + ".status";
+  const std::string script = "( " + std::string(KOUSEN_BINARY) + " " + args + " 2>" + err.string() +
+                             " & pid=$!; sleep " + std::to_string(after) + "; for s in " + signals +
+                             "; do kill -$s $pid; done; wait $pid; echo $? > " + status.string() +
+                             " )";
+  EXPECT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  std::stringstream e, st;
+  e << std::ifstream(err).rdbuf();
+  st << std::ifstream(status).rdbuf();
+  return {std::stoi(st.str()), e.str()};
+}
+
+const std::string kSlow =
+    " " KOUSEN_SOURCE_DIR "/scenes/showcase.json --width 96 --height 96 --spp 200 -q ";
+
+TEST(Signals, InterruptSavesTheSamplesSoFarAndResumeFinishesBitForBit) {
+  const fs::path partial = temp("kousen-sig-partial.pfm"), ckpt = temp("kousen-sig.ckpt");
+  const fs::path resumed = temp("kousen-sig-resumed.pfm"), full = temp("kousen-sig-full.pfm");
+  fs::remove(ckpt);
+  const auto start = std::chrono::steady_clock::now();
+  const Signalled r = renderAndSignal(
+      "render" + kSlow + "--threads 1 -o " + partial.string() + " --checkpoint " + ckpt.string(),
+      "INT", 0.4);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.status, 130) << r.err;  // 128 + SIGINT: it was still running, and stopped
+  EXPECT_LT(seconds, 0.4 + 1.5) << "took too long to stop";
+  EXPECT_NE(r.err.find("interrupted at"), std::string::npos) << r.err;
+  const Image part = readImage(partial);
+  size_t lit = 0;
+  for (const Rgb& p : part.pixels) lit += maxComponent(p) > 0;
+  EXPECT_GT(lit, part.pixels.size() / 2) << "the partial image holds the finished samples";
+
+  ASSERT_EQ(
+      kousen("render" + kSlow + "--threads 2 -o " + resumed.string() + " --resume " + ckpt.string())
+          .status,
+      0);
+  ASSERT_EQ(kousen("render" + kSlow + "--threads 2 -o " + full.string()).status, 0);
+  const Image a = readImage(resumed), b = readImage(full);
+  EXPECT_TRUE(a.pixels == b.pixels) << "resumed render differs from the uninterrupted one";
+  EXPECT_FALSE(part.pixels == b.pixels);
+
+  // A checkpoint refuses another scene or other settings.
+  const CliRun other =
+      kousen("render" + kSlow + "--seed 5 -o " + resumed.string() + " --resume " + ckpt.string());
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("another scene or other settings"), std::string::npos) << other.err;
+}
+
+TEST(Signals, TermStopsLikeIntAndASecondInterruptQuitsAtOnce) {
+  const fs::path out = temp("kousen-sig-term.pfm");
+  EXPECT_EQ(
+      renderAndSignal("render" + kSlow + "--threads 1 -o " + out.string(), "TERM", 0.3).status,
+      143);
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_EQ(
+      renderAndSignal("render" + kSlow + "--threads 1 -o " + out.string(), "INT INT", 0.3).status,
+      130);
 }
 
 }  // namespace

@@ -15,7 +15,11 @@ Image renderAov(const Scene& scene, Aov aov, int threads = 1) {
   const RenderSettings& s = scene.settings;
   AovIntegrator integrator(scene, aov);
   return render(scene.camera.make(s.width, s.height), integrator,
-                {s.width, s.height, s.spp, s.seed, threads})
+                {.width = s.width,
+                 .height = s.height,
+                 .spp = s.spp,
+                 .seed = s.seed,
+                 .threads = threads})
       .image;
 }
 

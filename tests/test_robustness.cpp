@@ -66,7 +66,9 @@ TEST(SelfIntersection, NoAcneOnALitSphereAtAnyScale) {
                                                         10 * s, 0.1 * s, -0.2 * s, 2 * s));
     const Image colour = test::renderWhitted(scene).image;
     AovIntegrator normals(scene, Aov::kNormal);
-    const Image n = render(scene.camera.make(64, 64), normals, {64, 64, 1, 0, 1}).image;
+    const Image n = render(scene.camera.make(64, 64), normals,
+                           {.width = 64, .height = 64, .spp = 1, .seed = 0, .threads = 1})
+                        .image;
     int lit = 0;
     for (size_t i = 0; i < colour.pixels.size(); ++i) {
       if (colour.pixels[i] == Rgb(0, 0, 7)) continue;  // background

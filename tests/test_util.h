@@ -16,8 +16,9 @@ inline Scene sceneFromJson(const std::string& json) {
 inline RenderResult renderWhitted(const Scene& scene, int threads = 1) {
   const RenderSettings& s = scene.settings;
   WhittedIntegrator integrator(scene);
-  return render(scene.camera.make(s.width, s.height), integrator,
-                {s.width, s.height, s.spp, s.seed, threads});
+  return render(
+      scene.camera.make(s.width, s.height), integrator,
+      {.width = s.width, .height = s.height, .spp = s.spp, .seed = s.seed, .threads = threads});
 }
 
 }  // namespace kousen::test

@@ -28,6 +28,12 @@ int main(int argc, char** argv) {
   render->add_option("--aov", o.aov, "Write an AOV instead of colour")
       ->check(CLI::IsMember({"hitmask", "depth", "normal", "uv", "albedo"}));
   render->add_option("--stats", o.statsFile, "Write render statistics as JSON to this file");
+  render->add_option("--checkpoint", o.checkpoint,
+                     "Save the samples so far to this file now and then, and when interrupted");
+  render->add_option("--checkpoint-every", o.checkpointEvery, "Seconds between checkpoints")
+      ->check(CLI::Range(0.0, 1e9));
+  render->add_option("--resume", o.resume,
+                     "Continue the render saved in this checkpoint (same scene and options)");
   render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
 
   kousen::TraceOptions t;

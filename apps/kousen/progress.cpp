@@ -18,10 +18,10 @@ std::string clock(double seconds) {
 
 }  // namespace
 
-ProgressReporter::ProgressReporter(const RenderProgress& progress, uint64_t totalPixels,
+ProgressReporter::ProgressReporter(const RenderProgress& progress, uint64_t totalSamples,
                                    bool enabled)
     : progress_(progress),
-      total_(totalPixels),
+      total_(totalSamples),
       terminal_(::isatty(STDERR_FILENO)),
       start_(std::chrono::steady_clock::now()) {
   if (enabled) thread_ = std::thread([this] { run(); });
@@ -45,7 +45,7 @@ void ProgressReporter::run() {
 }
 
 void ProgressReporter::print(bool final) {
-  const double fraction = total_ ? double(progress_.pixelsDone.load()) / double(total_) : 1.0;
+  const double fraction = total_ ? double(progress_.samplesDone.load()) / double(total_) : 1.0;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const std::string eta = fraction > 0 ? clock(elapsed * (1 - fraction) / fraction) : "--:--";

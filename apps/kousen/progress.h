@@ -14,7 +14,7 @@ namespace kousen {
 // percentage, elapsed time and ETA on a terminal, a plain line every few seconds otherwise.
 class ProgressReporter {
  public:
-  ProgressReporter(const RenderProgress& progress, uint64_t totalPixels, bool enabled);
+  ProgressReporter(const RenderProgress& progress, uint64_t totalSamples, bool enabled);
   ~ProgressReporter();  // stops the thread and finishes the bar's line
   ProgressReporter(const ProgressReporter&) = delete;
   ProgressReporter& operator=(const ProgressReporter&) = delete;

@@ -5,11 +5,16 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "exit_status.h"
+#include "interrupts.h"
 #include "kousen/image/image_io.h"
+#include "kousen/math/hash.h"
 #include "kousen/render/aov.h"
+#include "kousen/render/checkpoint.h"
 #include "kousen/render/renderer.h"
 #include "kousen/render/whitted.h"
 #include "kousen/scene/error.h"
@@ -34,6 +39,20 @@ Image forDisplay(Image image, std::optional<Aov> aov) {
       for (Rgb& p : image.pixels) p = p / far;
   }
   return image;
+}
+
+// Everything that changes the image: a checkpoint resumes only the render it was made by.
+uint64_t fingerprint(const RenderOptions& o, const Scene& scene, const std::optional<Aov>& aov) {
+  std::ifstream in(o.scene, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  uint64_t h = 0x6b6f7573656eull;  // "kousen"
+  for (unsigned char c : text.str()) h = hashCombine(h, c);
+  const RenderSettings& s = scene.settings;
+  for (uint64_t v : {uint64_t(s.width), uint64_t(s.height), uint64_t(s.spp), s.seed,
+                     uint64_t(s.maxDepth), uint64_t(aov ? int(*aov) + 1 : 0)})
+    h = hashCombine(h, v);
+  return h;
 }
 
 nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double seconds) {
@@ -74,7 +93,13 @@ int runRender(const RenderOptions& o) {
     if (o.maxDepth) s.maxDepth = *o.maxDepth;
     if (o.seed) s.seed = *o.seed;
 
-    const RenderJob job{s.width, s.height, s.spp, s.seed, workerCount(o.threads)};
+    InterruptGuard interrupts;
+    RenderJob job{.width = s.width,
+                  .height = s.height,
+                  .spp = s.spp,
+                  .seed = s.seed,
+                  .threads = workerCount(o.threads),
+                  .cancel = &interrupts.requested()};
     const Camera camera = scene.camera.make(s.width, s.height);
     std::unique_ptr<Integrator> integrator;
     if (aov)
@@ -82,15 +107,32 @@ int runRender(const RenderOptions& o) {
     else
       integrator = std::make_unique<WhittedIntegrator>(scene);
 
+    const uint64_t print = fingerprint(o, scene, aov);
+    Film film = o.resume.empty() ? Film(s.width, s.height)
+                                 : readCheckpoint(o.resume, print, s.width, s.height);
+    const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
+    auto lastSave = std::chrono::steady_clock::now();
+    if (!checkpointPath.empty())
+      job.afterPass = [&](const Film& f) {
+        if (std::chrono::steady_clock::now() - lastSave <
+            std::chrono::duration<double>(o.checkpointEvery))
+          return;
+        writeCheckpoint(checkpointPath, f, print);
+        lastSave = std::chrono::steady_clock::now();
+      };
+
     RenderProgress progress;
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     {
-      ProgressReporter reporter(progress, uint64_t(job.width) * job.height, !o.quiet);
-      result = render(camera, *integrator, job, &progress);
+      ProgressReporter reporter(progress, uint64_t(job.width) * job.height * uint64_t(job.spp),
+                                !o.quiet);
+      result.rays = render(camera, *integrator, job, film, &progress);
     }
+    result.image = film.resolve();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!checkpointPath.empty()) writeCheckpoint(checkpointPath, film, print);
 
     const bool eightBit = format == ImageFormat::kPng;
     writeImage(eightBit ? forDisplay(std::move(result.image), aov) : result.image, output,
@@ -108,6 +150,17 @@ int runRender(const RenderOptions& o) {
                    output.c_str(), job.width, job.height, job.spp, job.threads, seconds,
                    double(result.rays.total()) * 1e-6,
                    seconds > 0 ? double(result.rays.total()) / seconds * 1e-6 : 0.0);
+    if (interrupts.signal()) {
+      const double done = double(film.totalSamples()) / (double(job.width) * job.height * job.spp);
+      std::fprintf(
+          stderr,
+          "kousen: interrupted at %.1f%% of the samples: %s holds every finished sample%s\n",
+          100 * done, output.c_str(),
+          checkpointPath.empty()
+              ? ""
+              : fmt::format("; resume with --resume {}", checkpointPath).c_str());
+      return 128 + interrupts.signal();
+    }
     return 0;
   });
 }

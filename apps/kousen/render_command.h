@@ -13,6 +13,8 @@ struct RenderOptions {
   int threads = 0;
   std::string aov;  // empty: colour
   std::string statsFile;
+  std::string checkpoint, resume;
+  double checkpointEvery = 60;  // seconds
   bool quiet = false;
 };
 

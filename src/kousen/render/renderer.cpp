@@ -1,5 +1,7 @@
 #include "kousen/render/renderer.h"
 
+#include <algorithm>
+#include <chrono>
 #include <mutex>
 
 #include "kousen/math/hash.h"
@@ -12,33 +14,58 @@ namespace {
 constexpr int kTile = 16;
 }
 
-RenderResult render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
-                    RenderProgress* progress) {
-  RenderResult result{Image(job.width, job.height), {}};
+RayCounts render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
+                 Film& film, RenderProgress* progress) {
   const int tilesX = (job.width + kTile - 1) / kTile, tilesY = (job.height + kTile - 1) / kTile;
+  RayCounts total;
   std::mutex countsMutex;
+  auto cancelled = [&] { return job.cancel && job.cancel->load(std::memory_order_relaxed); };
+  const uint32_t first =
+      film.samples.empty() ? 0 : *std::min_element(film.samples.begin(), film.samples.end());
+  if (progress) progress->samplesDone = film.totalSamples();
 
-  auto renderTile = [&](int tile) {
-    const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
-    const int x1 = std::min(x0 + kTile, job.width), y1 = std::min(y0 + kTile, job.height);
-    RayCounts counts;
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x) {
-        const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
-        Rgb sum{0.0f};
-        for (int s = 0; s < job.spp; ++s)
-          sum += integrator.li(camera.pixelRay(x, y, pixelSample(s, job.spp, pixelSeed)), counts);
-        result.image.at(x, y) = sum / float(job.spp);
-      }
-    if (progress) progress->pixelsDone += uint64_t(x1 - x0) * uint64_t(y1 - y0);
-    std::lock_guard lock(countsMutex);
-    result.rays += counts;
-  };
+  // Passes of `step` samples: long enough that the barrier between passes costs little,
+  // short enough (about a second) for checkpoints between them to be frequent.
+  uint32_t step = 1;
+  for (uint32_t s = first; s < uint32_t(job.spp) && !cancelled();) {
+    const uint32_t end = std::min(uint32_t(job.spp), s + step);
+    const auto passStart = std::chrono::steady_clock::now();
+    auto renderTile = [&](int tile) {
+      const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
+      const int x1 = std::min(x0 + kTile, job.width), y1 = std::min(y0 + kTile, job.height);
+      RayCounts counts;
+      uint64_t added = 0;
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+          const size_t i = size_t(y) * size_t(job.width) + size_t(x);
+          const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
+          // From the pixel's own count: a resumed film may be ragged.
+          for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
+            const Vec2 offset = pixelSample(film.samples[i], job.spp, pixelSeed);
+            film.sum[i] += integrator.li(camera.pixelRay(x, y, offset), counts);
+          }
+        }
+      if (progress) progress->samplesDone += added;
+      std::lock_guard lock(countsMutex);
+      total += counts;
+    };
+    parallelFor(size_t(tilesX) * size_t(tilesY), 1, job.threads, [&](size_t begin, size_t stop) {
+      for (size_t t = begin; t != stop && !cancelled(); ++t) renderTile(int(t));
+    });
+    if (job.afterPass) job.afterPass(film);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - passStart).count();
+    if (seconds < 0.25) step *= 2;
+    if (seconds > 1.0 && step > 1) step /= 2;
+    s = end;
+  }
+  return total;
+}
 
-  parallelFor(size_t(tilesX) * size_t(tilesY), 1, job.threads, [&](size_t begin, size_t end) {
-    for (size_t t = begin; t != end; ++t) renderTile(int(t));
-  });
-  return result;
+RenderResult render(const Camera& camera, const Integrator& integrator, const RenderJob& job) {
+  Film film(job.width, job.height);
+  const RayCounts rays = render(camera, integrator, job, film);
+  return {film.resolve(), rays};
 }
 
 }  // namespace kousen

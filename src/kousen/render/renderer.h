@@ -2,9 +2,11 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 
 #include "kousen/camera/camera.h"
 #include "kousen/image/image.h"
+#include "kousen/render/film.h"
 #include "kousen/render/integrator.h"
 
 namespace kousen {
@@ -13,21 +15,32 @@ struct RenderJob {
   int width, height, spp;
   uint64_t seed = 0;
   int threads = 0;  // 0: all hardware threads
+  // Set (from a signal handler, say) to stop: tiles under way finish their sample, no new ones
+  // start. The film then holds every finished sample.
+  const std::atomic<bool>* cancel = nullptr;
+  // Called between passes (no tile is running then), e.g. to save a checkpoint.
+  std::function<void(const Film&)> afterPass = {};
 };
 
-// Shared with a reporter thread: how many pixels are finished.
+// Shared with a reporter thread: how many samples are finished.
 struct RenderProgress {
-  std::atomic<uint64_t> pixelsDone{0};
+  std::atomic<uint64_t> samplesDone{0};
 };
+
+// Adds samples to `film` (already holding some, when resuming) until every pixel has job.spp,
+// in passes over 16×16 tiles in parallel, each pass taking every pixel up to the next few
+// samples. Sample s of a pixel is placed by pixelSample(s, spp, pixel seed) and added in index
+// order, so the film depends only on the job and the scene, not on the thread count or on where
+// a render was interrupted and resumed.
+RayCounts render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
+                 Film& film, RenderProgress* progress = nullptr);
 
 struct RenderResult {
   Image image;
   RayCounts rays;
 };
 
-// Renders in 16×16 tiles, in parallel. Each pixel is the mean of `spp` samples placed by
-// pixelSample(); the image depends only on the job and the scene, not on the thread count.
-RenderResult render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
-                    RenderProgress* progress = nullptr);
+// A whole render from nothing, resolved.
+RenderResult render(const Camera& camera, const Integrator& integrator, const RenderJob& job);
 
 }  // namespace kousen

@@ -1,0 +1,68 @@
+#include "kousen/render/checkpoint.h"
+
+#include <fmt/format.h>
+
+#include <cstring>
+#include <fstream>
+
+#include "kousen/scene/error.h"
+#include "kousen/scene/mesh_file.h"
+#include "kousen/util/atomic_file.h"
+
+namespace kousen {
+
+namespace {
+
+constexpr char kMagic[8] = {'K', 'O', 'U', 'S', 'E', 'N', 'C', '1'};
+
+struct Header {
+  char magic[8];
+  uint32_t width, height;
+  uint64_t fingerprint;
+};
+
+}  // namespace
+
+void writeCheckpoint(const std::filesystem::path& path, const Film& film, uint64_t fingerprint) {
+  replaceAtomically(path, [&](const std::filesystem::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary);
+    Header h{{}, uint32_t(film.width), uint32_t(film.height), fingerprint};
+    std::memcpy(h.magic, kMagic, 8);
+    out.write(reinterpret_cast<const char*>(&h), sizeof h);
+    out.write(reinterpret_cast<const char*>(film.sum.data()),
+              std::streamsize(film.sum.size() * sizeof(Rgb)));
+    out.write(reinterpret_cast<const char*>(film.samples.data()),
+              std::streamsize(film.samples.size() * sizeof(uint32_t)));
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write checkpoint", path.string()));
+  });
+}
+
+Film readCheckpoint(const std::filesystem::path& path, uint64_t fingerprint, int width,
+                    int height) {
+  checkReadableFile(path, "checkpoint");
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const uint64_t size = uint64_t(in.tellg());
+  in.seekg(0);
+  Header h{};
+  in.read(reinterpret_cast<char*>(&h), sizeof h);
+  if (!in || std::memcmp(h.magic, kMagic, 8) != 0)
+    throw InputError(fmt::format("{}: not a Kousen checkpoint", path.string()));
+  if (h.fingerprint != fingerprint || int(h.width) != width || int(h.height) != height)
+    throw InputError(fmt::format(
+        "{}: this checkpoint was made for another scene or other settings ({}x{}); resume with "
+        "the same scene file and options",
+        path.string(), h.width, h.height));
+  Film film(width, height);
+  const uint64_t expected = sizeof h + film.sum.size() * (sizeof(Rgb) + sizeof(uint32_t));
+  if (size != expected)
+    throw InputError(fmt::format("{}: damaged checkpoint ({} bytes, expected {})", path.string(),
+                                 size, expected));
+  in.read(reinterpret_cast<char*>(film.sum.data()), std::streamsize(film.sum.size() * sizeof(Rgb)));
+  in.read(reinterpret_cast<char*>(film.samples.data()),
+          std::streamsize(film.samples.size() * sizeof(uint32_t)));
+  if (!in) throw InputError(fmt::format("{}: damaged checkpoint", path.string()));
+  return film;
+}
+
+}  // namespace kousen
