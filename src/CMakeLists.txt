@@ -15,6 +15,7 @@ add_library(kousen_core
   kousen/camera/camera.cpp
   kousen/light/light.cpp
   kousen/scene/scene.cpp
+  kousen/scene/error.cpp
   kousen/scene/json_node.cpp
   kousen/scene/obj_reader.cpp
   kousen/scene/ply_reader.cpp

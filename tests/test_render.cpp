@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "kousen/render/aov.h"
+#include "kousen/render/film.h"
 #include "test_util.h"
 
 namespace kousen {
@@ -74,6 +75,25 @@ TEST(Render, SameImageBitForBitOnOneAndTwoThreads) {
   EXPECT_EQ(one.rays.total(), two.rays.total());
   scene.settings.seed = 1;  // and the seed does change the jitter
   EXPECT_FALSE(test::renderWhitted(scene, 2).image.pixels == two.image.pixels);
+}
+
+TEST(Render, NonFiniteSamplesNeverReachTheFilm) {
+  // An integrator that returns NaN or infinity for one sample in three.
+  struct Broken final : Integrator {
+    Rgb li(const Ray& ray, RayCounts&) const override {
+      const int k = int(std::abs(ray.d.x) * 1e6f) % 3;
+      return k == 0 ? Rgb{std::nanf("")} : k == 1 ? Rgb{kInfinity, 0, 0} : Rgb{0.5f};
+    }
+  } broken;
+  const Camera camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, ScreenWindow::fromFov(60, 1), 16, 16);
+  Film film(16, 16);
+  const RayCounts counts = render(camera, broken, {.width = 16, .height = 16, .spp = 3}, film);
+  EXPECT_GT(counts.nonFiniteSamples, 100u);
+  for (const Rgb& p : film.resolve().pixels) {
+    ASSERT_TRUE(isFinite(p));
+    EXPECT_LE(p.x, 0.5f);
+  }
+  EXPECT_EQ(film.totalSamples(), 16u * 16u * 3u);
 }
 
 }  // namespace

@@ -269,6 +269,18 @@ TEST(SceneErrors, MissingSceneFileAndDirectory) {
   }
 }
 
+TEST(SceneErrors, DevicesAndPipesAreRefused) {
+  // /dev/zero would never end; a FIFO with no writer would block forever.
+  for (const char* path : {"/dev/zero", "/dev/null"}) {
+    try {
+      loadScene(path, nullptr);
+      ADD_FAILURE() << path;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(SceneErrors, ByteOrderMarkIsAccepted) {
   const auto path = std::filesystem::temp_directory_path() / "kousen-bom-test.json";
   std::ofstream(path) << "\xEF\xBB\xBF" << scene();

@@ -65,6 +65,7 @@ nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double sec
             {"transparency", r.rays.transparency},
             {"total", r.rays.total()}}},
           {"truncated_ray_trees", r.rays.truncatedTrees},
+          {"non_finite_samples", r.rays.nonFiniteSamples},
           {"mrays_per_s", seconds > 0 ? double(r.rays.total()) / seconds * 1e-6 : 0.0},
           {"width", job.width},
           {"height", job.height},
@@ -139,6 +140,10 @@ int runRender(const RenderOptions& o) {
                aov && aovIsData(*aov) ? Encoding::kData : Encoding::kColour);
     if (!o.statsFile.empty())
       writeTextAtomically(o.statsFile, statsJson(result, job, seconds).dump(2) + "\n");
+    if (result.rays.nonFiniteSamples)
+      std::fprintf(stderr,
+                   "kousen: warning: %llu samples were NaN or infinite and count as black\n",
+                   (unsigned long long)result.rays.nonFiniteSamples);
     if (result.rays.truncatedTrees)
       std::fprintf(stderr,
                    "kousen: warning: %llu camera rays reached the ray-tree budget of %d branches "

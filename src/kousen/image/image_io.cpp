@@ -215,6 +215,7 @@ void writeImage(const Image& image, const std::filesystem::path& path, Encoding 
 }
 
 Image readImage(const std::filesystem::path& path) {
+  checkReadableFile(path, "image");
   switch (imageFormatFor(path)) {
     case ImageFormat::kPng:
       return readPng(path);

@@ -42,7 +42,12 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
           // From the pixel's own count: a resumed film may be ragged.
           for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
             const Vec2 offset = pixelSample(film.samples[i], job.spp, pixelSeed);
-            film.sum[i] += integrator.li(camera.pixelRay(x, y, offset), counts);
+            const Rgb value = integrator.li(camera.pixelRay(x, y, offset), counts);
+            // A NaN or infinite sample would spoil the pixel for good: it counts as black.
+            if (isFinite(value))
+              film.sum[i] += value;
+            else
+              ++counts.nonFiniteSamples;
           }
         }
       if (progress) progress->samplesDone += added;

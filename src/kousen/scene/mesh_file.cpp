@@ -3,24 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 
 #include "kousen/scene/error.h"
 #include "kousen/scene/obj_reader.h"
 #include "kousen/scene/ply_reader.h"
 
 namespace kousen {
-
-void checkReadableFile(const std::filesystem::path& path, const char* what) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(fmt::format("{}: is a directory, not a {} file", path.string(), what));
-  if (!std::ifstream(path).good())
-    throw InputError(
-        fmt::format("{}: cannot read {}: {}", path.string(), what, std::strerror(errno)));
-}
 
 namespace {
 

@@ -25,7 +25,4 @@ struct MeshFile {
 // anything missing, unreadable or malformed.
 MeshFile readMeshFile(const std::filesystem::path& path);
 
-// The checks every reader makes before parsing: the path names a readable regular file.
-void checkReadableFile(const std::filesystem::path& path, const char* what);
-
 }  // namespace kousen

@@ -417,12 +417,8 @@ Scene loadSceneFromText(const std::string& text, const std::string& fileName,
 }
 
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec))
-    throw InputError(fmt::format("{}: is a directory, not a scene file", file.string()));
+  checkReadableFile(file, "scene");
   std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw InputError(fmt::format("{}: cannot read scene: {}", file.string(), std::strerror(errno)));
   std::stringstream buffer;
   buffer << in.rdbuf();
   std::string text = buffer.str();
