@@ -1,0 +1,12 @@
+// The OBJ reader (tinyobjloader and our checks): success or InputError, nothing else.
+#include "fuzz_input.h"
+#include "kousen/scene/error.h"
+#include "kousen/scene/obj_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  try {
+    kousen::readObj(kousen::fuzz::asFile(data, size, ".obj"));
+  } catch (const kousen::InputError&) {
+  }
+  return 0;
+}

@@ -1,0 +1,17 @@
+// The rays.md batch and hit readers.
+#include "fuzz_input.h"
+#include "kousen/accel/ray_batch.h"
+#include "kousen/scene/error.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const auto path = kousen::fuzz::asFile(data, size, ".rays");
+  try {
+    kousen::readRays(path);
+  } catch (const kousen::InputError&) {
+  }
+  try {
+    kousen::readHits(path);
+  } catch (const kousen::InputError&) {
+  }
+  return 0;
+}
