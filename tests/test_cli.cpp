@@ -176,6 +176,24 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
 }
 
+TEST(Cli, MemoryLimitRefusesBeforeAllocating) {
+  const CliRun film =
+      kousen("render " + kScene + " --width 20000 --height 20000 --max-memory 1G -o " +
+             temp("kousen-mem.png").string());
+  EXPECT_EQ(film.status, 2);
+  EXPECT_NE(film.err.find("more than the memory limit of 1024 MiB"), std::string::npos) << film.err;
+  const CliRun mesh =
+      kousen("render " + std::string(KOUSEN_SOURCE_DIR) +
+             "/scenes/showcase.json --max-memory 4K -o " + temp("kousen-mem.png").string());
+  EXPECT_EQ(mesh.status, 2);
+  EXPECT_NE(mesh.err.find("objects[0].file: loading the meshes"), std::string::npos) << mesh.err;
+  EXPECT_EQ(kousen("render " + kScene + " --max-memory lots").status, 2);
+  EXPECT_EQ(kousen("render " + kScene + " -q --width 8 --height 8 --max-memory 64M -o " +
+                   temp("kousen-mem.png").string())
+                .status,
+            0);
+}
+
 // A real render process, signalled: it must stop promptly, save every finished sample, and a
 // resume from its checkpoint must give the uninterrupted image bit for bit.
 struct Signalled {

@@ -34,6 +34,31 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e9));
   render->add_option("--resume", o.resume,
                      "Continue the render saved in this checkpoint (same scene and options)");
+  render
+      ->add_option_function<std::string>(
+          "--max-memory",
+          [&o](const std::string& v) {
+            // A number of bytes with an optional binary suffix: 512M, 4G.
+            size_t used = 0;
+            double n = 0;
+            try {
+              n = std::stod(v, &used);
+            } catch (const std::exception&) {
+              throw CLI::ValidationError("--max-memory", "expected bytes, e.g. 512M or 4G");
+            }
+            const std::string suffix = v.substr(used);
+            const double scale = suffix.empty()  ? 1
+                                 : suffix == "K" ? 1024.0
+                                 : suffix == "M" ? 1024.0 * 1024
+                                 : suffix == "G" ? 1024.0 * 1024 * 1024
+                                 : suffix == "T" ? 1024.0 * 1024 * 1024 * 1024
+                                                 : -1;
+            if (!(n > 0) || scale < 0)
+              throw CLI::ValidationError("--max-memory", "expected bytes, e.g. 512M or 4G");
+            o.maxMemory = uint64_t(n * scale);
+          },
+          "Refuse renders estimated to need more memory (default: half the physical memory)")
+      ->type_name("BYTES");
   render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
 
   kousen::TraceOptions t;

@@ -1,6 +1,7 @@
 #include "render_command.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -84,8 +85,11 @@ int runRender(const RenderOptions& o) {
         o.output.empty() ? std::filesystem::path(o.scene).stem().string() + ".png" : o.output;
     const ImageFormat format = imageFormatFor(output);  // fail before a long render, not after
 
+    const uint64_t budget =
+        o.maxMemory ? o.maxMemory
+                    : uint64_t(sysconf(_SC_PHYS_PAGES)) * uint64_t(sysconf(_SC_PAGESIZE)) / 2;
     std::vector<std::string> warnings;
-    Scene scene = loadScene(o.scene, &warnings);
+    Scene scene = loadScene(o.scene, &warnings, budget);
     for (const auto& w : warnings) std::fprintf(stderr, "kousen: warning: %s\n", w.c_str());
     RenderSettings& s = scene.settings;
     if (o.spp) s.spp = *o.spp;
@@ -108,6 +112,15 @@ int runRender(const RenderOptions& o) {
     else
       integrator = std::make_unique<WhittedIntegrator>(scene);
 
+    // The film (sums and counts) and two images (resolved, and its 8-bit copy).
+    const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
+    const uint64_t filmBytes = pixels * (sizeof(Rgb) + sizeof(uint32_t) + 2 * sizeof(Rgb));
+    if (filmBytes + scene.geometryBytesEstimate > budget)
+      throw InputError(fmt::format(
+          "{}: a {}x{} render needs about {} MiB for its images and {} MiB for the geometry, more "
+          "than the memory limit of {} MiB (--max-memory; the default is half the physical memory)",
+          o.scene, s.width, s.height, filmBytes >> 20, scene.geometryBytesEstimate >> 20,
+          budget >> 20));
     const uint64_t print = fingerprint(o, scene, aov);
     Film film = o.resume.empty() ? Film(s.width, s.height)
                                  : readCheckpoint(o.resume, print, s.width, s.height);

@@ -15,6 +15,7 @@ struct RenderOptions {
   std::string statsFile;
   std::string checkpoint, resume;
   double checkpointEvery = 60;  // seconds
+  uint64_t maxMemory = 0;       // bytes; 0: half of the physical memory
   bool quiet = false;
 };
 

@@ -31,8 +31,9 @@ constexpr int kMaxDepth = 1000;
 
 class Loader {
  public:
-  Loader(Scene& scene, std::filesystem::path baseDir, std::vector<std::string>* warnings)
-      : scene_(scene), baseDir_(std::move(baseDir)), warnings_(warnings) {}
+  Loader(Scene& scene, std::filesystem::path baseDir, std::vector<std::string>* warnings,
+         uint64_t memoryBudget)
+      : scene_(scene), baseDir_(std::move(baseDir)), warnings_(warnings), budget_(memoryBudget) {}
 
   void load(const JsonNode& root) {
     root.allowKeys(
@@ -306,6 +307,7 @@ class Loader {
     n.allowKeys({"type", "file", "material", "transform"});
     const JsonNode fileNode = n["file"];
     const std::filesystem::path path = baseDir_ / fileNode.string();
+    reserveMemoryFor(path, fileNode);
     MeshFile obj;
     try {
       obj = readMeshFile(path);
@@ -358,6 +360,27 @@ class Loader {
     scene_.shapes.push_back(std::move(shape));
   }
 
+  // A mesh in memory (vertices, indices, the reader's bookkeeping, its BVH) takes at most about
+  // this many times its file's size; text OBJ far less.
+  static constexpr uint64_t kMeshBytesPerFileByte = 8;
+
+  void reserveMemoryFor(const std::filesystem::path& path, const JsonNode& where) {
+    std::error_code ec;
+    uint64_t bytes = 0;
+    if (std::filesystem::is_directory(path, ec)) {
+      for (const auto& entry : std::filesystem::directory_iterator(path, ec))
+        if (entry.is_regular_file(ec)) bytes += entry.file_size(ec);
+    } else if (std::filesystem::is_regular_file(path, ec)) {
+      bytes = std::filesystem::file_size(path, ec);
+    }
+    scene_.geometryBytesEstimate += bytes * kMeshBytesPerFileByte;
+    if (scene_.geometryBytesEstimate > budget_)
+      where.fail(fmt::format(
+          "loading the meshes up to this one needs about {} MiB (estimated from their file sizes), "
+          "more than the memory limit of {} MiB (--max-memory)",
+          scene_.geometryBytesEstimate >> 20, budget_ >> 20));
+  }
+
   void add(std::unique_ptr<Shape> shape, const Material* material) {
     primitives_.push_back({shape.get(), material});
     scene_.shapes.push_back(std::move(shape));
@@ -370,6 +393,7 @@ class Loader {
   Scene& scene_;
   std::filesystem::path baseDir_;
   std::vector<std::string>* warnings_;
+  uint64_t budget_;
   std::map<std::string, const Material*> named_;
   std::vector<Primitive> primitives_;
 };
@@ -390,7 +414,8 @@ std::pair<int, int> lineAndColumn(const std::string& text, size_t byte) {
 }  // namespace
 
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
-                        const std::filesystem::path& baseDir, std::vector<std::string>* warnings) {
+                        const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
+                        uint64_t memoryBudget) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/false);
@@ -412,18 +437,19 @@ Scene loadSceneFromText(const std::string& text, const std::string& fileName,
     throw InputError(fmt::format("{}:{}:{}: JSON syntax error: {}", fileName, line, column, what));
   }
   Scene scene;
-  Loader(scene, baseDir, warnings).load(JsonNode(json, "", fileName));
+  Loader(scene, baseDir, warnings, memoryBudget).load(JsonNode(json, "", fileName));
   return scene;
 }
 
-Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings) {
+Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
+                uint64_t memoryBudget) {
   checkReadableFile(file, "scene");
   std::ifstream in(file, std::ios::binary);
   std::stringstream buffer;
   buffer << in.rdbuf();
   std::string text = buffer.str();
   if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte order mark
-  return loadSceneFromText(text, file.string(), file.parent_path(), warnings);
+  return loadSceneFromText(text, file.string(), file.parent_path(), warnings, memoryBudget);
 }
 
 }  // namespace kousen
