@@ -19,6 +19,7 @@ add_executable(kousen_tests
   test_metaballs.cpp
   test_ply.cpp
   test_ray_batch.cpp
+  test_fuzz_regressions.cpp
 )
 target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
 target_compile_definitions(kousen_tests PRIVATE

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -122,6 +123,17 @@ TEST(PlyReader, MalformedFilesAreErrorsNamingThePlace) {
       std::string::npos);
   EXPECT_THROW(readPly(fs::temp_directory_path()), InputError);
   EXPECT_THROW(readPly("/no/such/mesh.ply"), InputError);
+}
+
+TEST(PlyReader, ElementsWithoutPropertiesTakeNoTimeWhateverTheirCount) {
+  // Found by fuzzing: a property-less element claiming 2^64 − 1 entries once made the reader
+  // loop over them all (it passed the size check, each entry taking no bytes).
+  std::string quad = kAsciiQuad;
+  quad.insert(quad.find("element face"), "element junk 18446744073709551615\n");
+  const auto start = std::chrono::steady_clock::now();
+  const MeshFile m = readPly(writeTemp("junk.ply", quad));
+  EXPECT_EQ(m.mesh->triangleCount(), 2u);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 TEST(PlyReader, SharedDataMeshes) {

@@ -342,7 +342,7 @@ MeshFile readPly(const std::filesystem::path& path) {
           }
         }
       }
-    } else {
+    } else if (!e.properties.empty()) {  // an element without properties takes no bytes
       for (uint64_t i = 0; i < e.count; ++i)
         for (const Property& p : e.properties) body.skip(p);
     }
