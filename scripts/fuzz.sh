@@ -31,7 +31,7 @@ for t in $targets; do
   corpus=build-fuzz/corpus/$t
   mkdir -p "$corpus"
   echo "fuzz: $t for ${seconds}s"
-  if ! ./build-fuzz/fuzz/fuzz_$t "$corpus" "$(seed $t)" -max_total_time="$seconds" -rss_limit_mb=2048 \
+  if ! ./build-fuzz/fuzz/fuzz_$t "$corpus" "$(seed $t)" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -max_len=65536 -artifact_prefix=build-fuzz/crashes/$t- -print_final_stats=1 2>build-fuzz/$t.log; then
     echo "fuzz: $t FAILED, see build-fuzz/$t.log and build-fuzz/crashes/" >&2
     tail -30 build-fuzz/$t.log >&2
