@@ -5,17 +5,15 @@
 
 #include "kousen/scene/error.h"
 #include "kousen/scene/obj_reader.h"
+#include "test_util.h"
 
 namespace kousen {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path writeTemp(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "kousen-obj-tests";
-  fs::create_directories(dir);
-  std::ofstream(dir / name) << text;
-  return dir / name;
+fs::path writeTemp(const std::string& name, const std::string& bytes) {
+  return test::writeTemp("obj-tests", name, bytes);
 }
 
 TEST(ObjReader, QuadIsFannedIntoTwoTrianglesWithSharedVertices) {

@@ -8,6 +8,7 @@
 
 #include "kousen/scene/error.h"
 #include "kousen/scene/ply_reader.h"
+#include "test_util.h"
 
 namespace kousen {
 namespace {
@@ -15,10 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path writeTemp(const std::string& name, const std::string& bytes) {
-  const fs::path dir = fs::temp_directory_path() / "kousen-ply-tests";
-  fs::create_directories(dir);
-  std::ofstream(dir / name, std::ios::binary) << bytes;
-  return dir / name;
+  return test::writeTemp("ply-tests", name, bytes);
 }
 
 std::string errorOf(const std::string& name, const std::string& bytes) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "kousen/render/renderer.h"
@@ -7,6 +9,15 @@
 #include "kousen/scene/scene_loader.h"
 
 namespace kousen::test {
+
+// Writes `bytes` to a file `name` in a scratch folder of the given test suite's own.
+inline std::filesystem::path writeTemp(const std::string& suite, const std::string& name,
+                                       const std::string& bytes) {
+  const auto dir = std::filesystem::temp_directory_path() / ("kousen-" + suite);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name, std::ios::binary) << bytes;
+  return dir / name;
+}
 
 inline Scene sceneFromJson(const std::string& json) {
   return loadSceneFromText(json, "test.json", KOUSEN_SOURCE_DIR, nullptr);
