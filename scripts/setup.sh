@@ -10,9 +10,10 @@ packages=(
   nlohmann-json3-dev libtinyobjloader-dev libcli11-dev libfmt-dev
   libtbb-dev libopenexr-dev libpng-dev
   clang-format
+  clang libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (part of CI)
 )
 if [[ ${1:-} == --bench ]]; then
-  packages+=(povray python3 libembree-dev)
+  packages+=(povray python3 libembree-dev time bc)
 fi
 
 missing=()
