@@ -1,11 +1,8 @@
 #include "kousen/accel/bvh.h"
 
-#include <chrono>
-
 namespace kousen {
 
 BvhAggregate::BvhAggregate(std::vector<Primitive> primitives) {
-  const auto start = std::chrono::steady_clock::now();
   std::vector<Primitive> bounded;
   std::vector<Bounds3> boxes;
   for (const Primitive& p : primitives) {
@@ -20,7 +17,6 @@ BvhAggregate::BvhAggregate(std::vector<Primitive> primitives) {
   tree_ = BvhTree(boxes);
   bounded_.reserve(bounded.size());
   for (uint32_t i : tree_.order()) bounded_.push_back(bounded[i]);  // leaves index slots directly
-  buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 std::optional<Hit> BvhAggregate::intersect(const Ray& ray) const {

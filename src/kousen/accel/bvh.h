@@ -17,7 +17,6 @@ class BvhAggregate final : public Aggregate {
   bool occluded(const Ray& ray) const override;
 
   const BvhTree& tree() const { return tree_; }
-  double buildSeconds() const { return buildSeconds_; }
   // In tree order: the tree's leaf slot i holds bounded()[i].
   const std::vector<Primitive>& bounded() const { return bounded_; }
   const std::vector<Primitive>& unbounded() const { return unbounded_; }
@@ -25,7 +24,6 @@ class BvhAggregate final : public Aggregate {
  private:
   BvhTree tree_;
   std::vector<Primitive> bounded_, unbounded_;
-  double buildSeconds_ = 0;
 };
 
 }  // namespace kousen

@@ -25,7 +25,6 @@ class Bvh4 {
   bool occluded(const Ray& ray) const;
 
   size_t memoryBytes() const;
-  size_t nodeCount() const { return nodes_.size(); }
 
   typedef float V4 __attribute__((vector_size(16)));
   typedef int32_t M4 __attribute__((vector_size(16)));

@@ -145,11 +145,6 @@ uint64_t JsonNode::unsignedInteger() const {
   return value_->get<uint64_t>();
 }
 
-bool JsonNode::boolean() const {
-  if (!value_->is_boolean()) fail(fmt::format("expected true or false, got {}", typeName()));
-  return value_->get<bool>();
-}
-
 std::string JsonNode::string() const {
   if (!value_->is_string()) fail(fmt::format("expected a string, got {}", typeName()));
   return value_->get<std::string>();

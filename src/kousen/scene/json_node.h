@@ -39,7 +39,6 @@ class JsonNode {
   float numberInRange(float lo, float hi, bool loOpen = false) const;
   int integer(int lo, int hi) const;
   uint64_t unsignedInteger() const;
-  bool boolean() const;
   std::string string() const;
   Vec3 vec3() const;
   Vec3 nonZeroVec3() const;

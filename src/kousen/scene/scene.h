@@ -45,7 +45,6 @@ struct Scene {
   std::vector<std::unique_ptr<Shape>> shapes;
   std::deque<std::vector<const Material*>> partMaterials;  // for meshes whose faces differ
   std::unique_ptr<Aggregate> aggregate;
-  size_t primitiveCount = 0;
   // What the loaded geometry was estimated to need, from its files' sizes.
   uint64_t geometryBytesEstimate = 0;
   // Whether some material lets shadow rays through (they then need the closest-hit walk).

@@ -49,7 +49,6 @@ class Loader {
     const JsonNode objects = root["objects"];
     for (size_t i = 0; i < objects.size(); ++i) readObject(objects[i]);
     for (const auto& m : scene_.materials) scene_.hasShadowFilters |= !m->isOpaqueToShadows();
-    scene_.primitiveCount = primitives_.size();
     if (scene_.settings.accelerator == AcceleratorKind::kBvh)
       scene_.aggregate = std::make_unique<BvhAggregate>(std::move(primitives_));
     else
