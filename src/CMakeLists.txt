@@ -19,6 +19,7 @@ add_library(kousen_core
   kousen/scene/json_node.cpp
   kousen/scene/obj_reader.cpp
   kousen/scene/ply_reader.cpp
+  kousen/scene/gltf_reader.cpp
   kousen/scene/mesh_file.cpp
   kousen/scene/scene_loader.cpp
   kousen/render/whitted.cpp
@@ -34,7 +35,7 @@ add_library(kousen_core
 target_include_directories(kousen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kousen_core
   PUBLIC nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE TBB::tbb tinyobjloader::tinyobjloader OpenEXR::OpenEXR PNG::PNG)
+  PRIVATE TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG)
 if(KOUSEN_SANITIZE MATCHES "thread")
   target_compile_definitions(kousen_core PRIVATE KOUSEN_PARALLEL_STD_THREADS)
 endif()

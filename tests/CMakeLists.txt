@@ -18,6 +18,7 @@ add_executable(kousen_tests
   test_bvh.cpp
   test_metaballs.cpp
   test_ply.cpp
+  test_gltf.cpp
   test_ray_batch.cpp
   test_fuzz_regressions.cpp
 )

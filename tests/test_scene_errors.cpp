@@ -209,13 +209,13 @@ TEST(SceneErrors, MissingOrUnreadableMeshFile) {
   expectError(scene(kCamera, R"({"type": "mesh", "file": "no/such/model.obj"})"), "objects[0].file",
               "cannot read mesh");
   expectError(scene(kCamera, R"({"type": "mesh", "file": "scenes"})"), "objects[0].file",
-              "a folder with no .obj or .ply files");
+              "a folder with no .obj, .ply, .gltf or .glb files");
   expectError(scene(kCamera, R"({"type": "mesh", "file": "scenes.obj"})"), "objects[0].file",
               "cannot read mesh");
   const auto dir = std::filesystem::temp_directory_path() / "kousen-dir.obj";
   std::filesystem::create_directories(dir);
   expectError(scene(kCamera, R"({"type": "mesh", "file": ")" + dir.string() + R"("})"),
-              "objects[0].file", "a folder with no .obj or .ply files");
+              "objects[0].file", "a folder with no .obj, .ply, .gltf or .glb files");
   const auto bad = std::filesystem::temp_directory_path() / "kousen-bad-index.obj";
   std::ofstream(bad) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n";
   expectError(scene(kCamera, R"({"type": "mesh", "file": ")" + bad.string() + R"("})"),

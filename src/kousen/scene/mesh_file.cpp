@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "kousen/scene/error.h"
+#include "kousen/scene/gltf_reader.h"
 #include "kousen/scene/obj_reader.h"
 #include "kousen/scene/ply_reader.h"
 
@@ -40,33 +41,44 @@ void append(MeshFile& all, MeshFile&& part) {
 
 }  // namespace
 
-MeshFile readMeshFile(const std::filesystem::path& path) {
+namespace {
+
+std::string lowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool isMeshExtension(const std::string& ext) {
+  return ext == ".obj" || ext == ".ply" || ext == ".gltf" || ext == ".glb";
+}
+
+}  // namespace
+
+MeshFile readMeshFile(const std::filesystem::path& path, uint64_t maxBytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     // A folder of parts (such as a scene exported as one PLY per object): all of them, in
     // file-name order, as one mesh.
     std::vector<std::filesystem::path> parts;
-    for (const auto& entry : std::filesystem::directory_iterator(path)) {
-      std::string ext = entry.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(),
-                     [](unsigned char c) { return std::tolower(c); });
-      if (entry.is_regular_file() && (ext == ".obj" || ext == ".ply"))
+    for (const auto& entry : std::filesystem::directory_iterator(path))
+      if (entry.is_regular_file() && isMeshExtension(lowerExtension(entry.path())))
         parts.push_back(entry.path());
-    }
     if (parts.empty())
-      throw InputError(fmt::format("{}: a folder with no .obj or .ply files", path.string()));
+      throw InputError(
+          fmt::format("{}: a folder with no .obj, .ply, .gltf or .glb files", path.string()));
     std::sort(parts.begin(), parts.end());
     MeshFile all;
-    for (const auto& p : parts) append(all, readMeshFile(p));
+    for (const auto& p : parts) append(all, readMeshFile(p, maxBytes));
     return all;
   }
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lowerExtension(path);
   if (ext == ".obj") return readObj(path);
   if (ext == ".ply") return readPly(path);
-  throw InputError(
-      fmt::format("{}: unknown mesh format '{}'; use .obj or .ply", path.string(), ext));
+  if (ext == ".gltf" || ext == ".glb") return readGltf(path, maxBytes);
+  throw InputError(fmt::format("{}: unknown mesh format '{}'; use .obj, .ply, .gltf or .glb",
+                               path.string(), ext));
 }
 
 }  // namespace kousen

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,9 +22,11 @@ struct MeshFile {
   std::vector<std::string> warnings;
 };
 
-// By extension: .obj (with its MTL), .ply (ascii or binary); a folder: every .obj and .ply in
-// it, in file-name order, as one mesh. Throws InputError naming the file and the place on
-// anything missing, unreadable or malformed.
-MeshFile readMeshFile(const std::filesystem::path& path);
+// By extension: .obj (with its MTL), .ply (ascii or binary), .gltf/.glb; a folder: every .obj,
+// .ply, .gltf and .glb in it, in file-name order, as one mesh. Throws InputError naming the file
+// and the place on anything missing, unreadable or malformed. `maxBytes` bounds what a file may
+// make of itself beyond its size (glTF nodes placing one mesh many times).
+MeshFile readMeshFile(const std::filesystem::path& path,
+                      uint64_t maxBytes = std::numeric_limits<uint64_t>::max());
 
 }  // namespace kousen

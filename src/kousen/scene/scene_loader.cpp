@@ -309,7 +309,7 @@ class Loader {
     reserveMemoryFor(path, fileNode);
     MeshFile obj;
     try {
-      obj = readMeshFile(path);
+      obj = readMeshFile(path, budget_ - std::min(budget_, scene_.geometryBytesEstimate));
     } catch (const InputError& e) {
       fileNode.fail(e.what());
     }
