@@ -15,6 +15,7 @@ add_library(kousen_core
   kousen/camera/camera.cpp
   kousen/light/light.cpp
   kousen/scene/scene.cpp
+  kousen/scene/limits.cpp
   kousen/scene/error.cpp
   kousen/scene/json_node.cpp
   kousen/scene/obj_reader.cpp
@@ -29,6 +30,7 @@ add_library(kousen_core
   kousen/render/film.cpp
   kousen/render/checkpoint.cpp
   kousen/image/image_io.cpp
+  kousen/image/compare.cpp
   kousen/util/atomic_file.cpp
   kousen/util/parallel.cpp
 )

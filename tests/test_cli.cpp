@@ -154,6 +154,31 @@ TEST(Cli, ExponentialRayTreeIsCutAndReported) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("ray-tree budget"), std::string::npos) << r.err;
   EXPECT_GT(nlohmann::json::parse(std::ifstream(stats))["truncated_ray_trees"], 0);
+  // The budget is a limit like the others: lowered, the message names the new value.
+  const CliRun low = kousen("render " + scene.string() + " --limit ray-tree=3 -o " +
+                            temp("kousen-cli-tree.pfm").string());
+  ASSERT_EQ(low.status, 0) << low.err;
+  EXPECT_NE(low.err.find("ray-tree budget of 3 branches"), std::string::npos) << low.err;
+}
+
+TEST(Cli, CommandLineSettingsObeyTheLimits) {
+  const CliRun over = kousen("render " + kScene + " --spp 2000000 -o " + temp("x.png").string());
+  EXPECT_EQ(over.status, 2);
+  EXPECT_NE(
+      over.err.find("--spp 2000000 is past the limit of 1048576; raise it with --limit spp=N"),
+      std::string::npos)
+      << over.err;
+  EXPECT_EQ(kousen("render " + kScene + " --limit spp=2 --spp 3 -o x.png").status, 2);
+  EXPECT_EQ(kousen("render " + kScene + " --limit bogus=2").status, 2);
+  // Repeatable, and the option does not swallow the scene after it.
+  const CliRun ok =
+      kousen("render --limit spp=2 --limit resolution=64 " + kScene +
+             " --spp 2 --width 8 --height 8 --quiet -o " + temp("kousen-cli-limits.png").string());
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  // --width replaces the scene's width, but its height (240) still counts.
+  const CliRun side = kousen("render --limit resolution=64 " + kScene + " --width 8 -o x.png");
+  EXPECT_EQ(side.status, 2);
+  EXPECT_NE(side.err.find("a 8x240 render is past the limit of 64"), std::string::npos) << side.err;
 }
 
 TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {

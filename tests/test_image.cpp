@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
+#include "kousen/image/compare.h"
 #include "kousen/image/image_io.h"
 #include "kousen/scene/error.h"
 
@@ -29,6 +31,19 @@ TEST(ImageIo, FloatFormatsRoundTripExactly) {
     ASSERT_EQ(back.height, img.height);
     EXPECT_TRUE(back.pixels == img.pixels) << name;  // row 0 stays the top
   }
+}
+
+TEST(ImageCompare, RmseMaxAndCounts) {
+  Image a(2, 2), b(2, 2);
+  b.pixels[1] = {0.3f, 0, 0};  // one channel off by 0.3; the NaN pixel leaves 9 channels
+  b.pixels[2] = {NAN, 0, 0};
+  const ImageDifference d = compareImages(a, b);
+  EXPECT_NEAR(d.rmse, std::sqrt(0.09 / 9), 1e-7);
+  EXPECT_NEAR(d.maxAbs, 0.3, 1e-7);
+  EXPECT_EQ(d.differingPixels, 1u);
+  EXPECT_EQ(d.nonFinite, 1u);
+  EXPECT_EQ(compareImages(a, a).rmse, 0);
+  EXPECT_THROW(compareImages(a, Image(2, 3)), std::invalid_argument);
 }
 
 TEST(ImageIo, PngIsClampedSrgb) {

@@ -234,10 +234,38 @@ TEST(SceneErrors, OutOfRangeSettings) {
   expectError(scene(kCamera, kSphere, R"(, "image": {"width": 0})"), "image.width",
               "between 1 and");
   expectError(scene(kCamera, kSphere, R"(, "image": {"height": 40000})"), "image.height",
-              "between 1 and");
+              "40000 is past the limit of 32768; raise it with --limit resolution=N");
+  expectError(scene(kCamera, kSphere, R"(, "image": {"spp": 2000000})"), "image.spp",
+              "past the limit of 1048576; raise it with --limit spp=N");
+  expectError(scene(kCamera, kSphere, R"(, "render": {"max_depth": 1001})"), "render.max_depth",
+              "past the limit of 1000; raise it with --limit depth=N");
   expectError(scene(kCamera, kSphere, R"(, "render": {"max_depth": -1})"), "render.max_depth",
               "between 0 and");
   expectError(scene(kCamera, kSphere, R"(, "ambient": [-0.1, 0, 0])"), "ambient[0]", "must be ≥ 0");
+}
+
+TEST(SceneErrors, LimitsCanBeRaisedAndLowered) {
+  const std::string big = scene(kCamera, kSphere, R"(, "image": {"width": 40000, "spp": 3})");
+  Limits limits;
+  limits.set("resolution=65536");
+  const Scene s = loadSceneFromText(big, "test.json", ".", nullptr, limits);
+  EXPECT_EQ(s.settings.width, 40000);
+  limits.set("spp=2");
+  EXPECT_THROW(loadSceneFromText(big, "test.json", ".", nullptr, limits), InputError);
+  limits.set("ray-tree=7");
+  EXPECT_EQ(loadSceneFromText(scene(), "test.json", ".", nullptr, limits).settings.rayTreeBudget,
+            7);
+  auto error = [&](const char* assignment) {
+    try {
+      limits.set(assignment);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("colours=3").find("unknown limit 'colours'"), std::string::npos);
+  for (const char* bad : {"spp", "spp=", "spp=0", "spp=-3", "spp=1e6", "spp=12x", "depth=9999999"})
+    EXPECT_NE(error(bad).find("must be an integer from 1 to"), std::string::npos) << bad;
 }
 
 TEST(SceneErrors, BadTransforms) {

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "compare_command.h"
 #include "render_command.h"
 #include "trace_command.h"
 
@@ -17,14 +18,15 @@ int main(int argc, char** argv) {
   render->add_option("-o,--output", o.output,
                      "Output image: .png (8-bit sRGB), .exr or .pfm (linear float); "
                      "default <scene name>.png");
-  render->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 20));
-  render->add_option("--width", o.width, "Image width in pixels")->check(CLI::Range(1, 1 << 15));
-  render->add_option("--height", o.height, "Image height in pixels")->check(CLI::Range(1, 1 << 15));
+  // Upper bounds are the limits (--limit), checked once the scene is known.
+  render->add_option("--spp", o.spp, "Samples per pixel")->check(CLI::PositiveNumber);
+  render->add_option("--width", o.width, "Image width in pixels")->check(CLI::PositiveNumber);
+  render->add_option("--height", o.height, "Image height in pixels")->check(CLI::PositiveNumber);
   render->add_option("--threads", o.threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 4096));
   render->add_option("--seed", o.seed, "Seed of the sample pattern");
   render->add_option("--max-depth", o.maxDepth, "Maximum depth of the ray tree")
-      ->check(CLI::Range(0, 1000));
+      ->check(CLI::NonNegativeNumber);
   render->add_option("--aov", o.aov, "Write an AOV instead of colour")
       ->check(CLI::IsMember({"hitmask", "depth", "normal", "uv", "albedo"}));
   render->add_option("--stats", o.statsFile, "Write render statistics as JSON to this file");
@@ -59,6 +61,12 @@ int main(int argc, char** argv) {
           },
           "Refuse renders estimated to need more memory (default: half the physical memory)")
       ->type_name("BYTES");
+  render
+      ->add_option("--limit", o.limits,
+                   "Raise (or lower) a limit: resolution=32768, spp=1048576, depth=1000, "
+                   "ray-tree=16384 are the defaults; repeatable")
+      ->type_name("NAME=N")
+      ->allow_extra_args(false);  // one value per --limit: the scene after it stays the scene
   render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
 
   kousen::TraceOptions t;
@@ -84,6 +92,12 @@ int main(int argc, char** argv) {
   rays->add_option("--seed", r.seed, "Seed");
   rays->add_option("-o,--output", r.output, "Output batch (.rays)")->required();
 
+  kousen::CompareOptions c;
+  CLI::App* compare =
+      app.add_subcommand("compare", "Compare an image with a reference (RMSE, largest difference)");
+  compare->add_option("image", c.image, "Image (.png, .exr, .pfm)")->required();
+  compare->add_option("reference", c.reference, "Reference image of the same size")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,5 +106,6 @@ int main(int argc, char** argv) {
   }
   if (trace->parsed()) return kousen::runTrace(t);
   if (rays->parsed()) return kousen::runRays(r);
+  if (compare->parsed()) return kousen::runCompare(c);
   return kousen::runRender(o);
 }

@@ -85,11 +85,30 @@ int runRender(const RenderOptions& o) {
         o.output.empty() ? std::filesystem::path(o.scene).stem().string() + ".png" : o.output;
     const ImageFormat format = imageFormatFor(output);  // fail before a long render, not after
 
-    const uint64_t budget =
+    Limits limits;
+    limits.memoryBytes =
         o.maxMemory ? o.maxMemory
                     : uint64_t(sysconf(_SC_PHYS_PAGES)) * uint64_t(sysconf(_SC_PAGESIZE)) / 2;
+    for (const std::string& l : o.limits) limits.set(l);
+    // The command line's settings obey the same limits as the scene's.
+    auto check = [](const std::optional<int>& v, const char* option, int limit, const char* name) {
+      if (v && *v > limit)
+        throw InputError(fmt::format("{} {} is past the limit of {}; {}", option, *v, limit,
+                                     Limits::hint(name)));
+    };
+    check(o.spp, "--spp", limits.spp, "spp");
+    check(o.width, "--width", limits.resolution, "resolution");
+    check(o.height, "--height", limits.resolution, "resolution");
+    check(o.maxDepth, "--max-depth", limits.depth, "depth");
+    const uint64_t budget = limits.memoryBytes;
     std::vector<std::string> warnings;
-    Scene scene = loadScene(o.scene, &warnings, budget);
+    // A scene value the command line replaces is not held against a limit.
+    Limits sceneLimits = limits;
+    const int any = std::numeric_limits<int>::max();
+    if (o.width || o.height) sceneLimits.resolution = any;
+    if (o.spp) sceneLimits.spp = any;
+    if (o.maxDepth) sceneLimits.depth = any;
+    Scene scene = loadScene(o.scene, &warnings, sceneLimits);
     for (const auto& w : warnings) std::fprintf(stderr, "kousen: warning: %s\n", w.c_str());
     RenderSettings& s = scene.settings;
     if (o.spp) s.spp = *o.spp;
@@ -97,6 +116,10 @@ int runRender(const RenderOptions& o) {
     if (o.height) s.height = *o.height;
     if (o.maxDepth) s.maxDepth = *o.maxDepth;
     if (o.seed) s.seed = *o.seed;
+    if (s.width > limits.resolution || s.height > limits.resolution)  // one side from the scene
+      throw InputError(fmt::format("{}: a {}x{} render is past the limit of {} pixels a side; {}",
+                                   o.scene, s.width, s.height, limits.resolution,
+                                   Limits::hint("resolution")));
 
     InterruptGuard interrupts;
     RenderJob job{.width = s.width,
@@ -160,8 +183,9 @@ int runRender(const RenderOptions& o) {
     if (result.rays.truncatedTrees)
       std::fprintf(stderr,
                    "kousen: warning: %llu camera rays reached the ray-tree budget of %d branches "
-                   "(lower max_depth or raise min_weight)\n",
-                   (unsigned long long)result.rays.truncatedTrees, WhittedIntegrator::kTreeBudget);
+                   "(lower max_depth, raise min_weight, or %s)\n",
+                   (unsigned long long)result.rays.truncatedTrees, s.rayTreeBudget,
+                   Limits::hint("ray-tree").c_str());
     if (!o.quiet)
       std::fprintf(stderr,
                    "kousen: %s: %dx%d, %d spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",

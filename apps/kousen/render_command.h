@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace kousen {
 
@@ -14,8 +15,9 @@ struct RenderOptions {
   std::string aov;  // empty: colour
   std::string statsFile;
   std::string checkpoint, resume;
-  double checkpointEvery = 60;  // seconds
-  uint64_t maxMemory = 0;       // bytes; 0: half of the physical memory
+  double checkpointEvery = 60;      // seconds
+  uint64_t maxMemory = 0;           // bytes; 0: half of the physical memory
+  std::vector<std::string> limits;  // "name=value" for Limits::set
   bool quiet = false;
 };
 

@@ -33,6 +33,25 @@ FilePtr openFile(const std::filesystem::path& path, const char* mode) {
   return f;
 }
 
+// Deflate (PNG, EXR's ZIP) never expands data more than about 1032 times.
+constexpr uint64_t kDeflateMaxRatio = 1032;
+
+// Refuses, before anything is allocated, an image larger than Kousen renders, or one whose
+// `decodedBytes` could not come out of a file of its size at `maxRatio`: the header lies, and
+// believing it would take far more memory than the file justifies.
+void checkDecodedSize(const std::filesystem::path& path, int64_t w, int64_t h,
+                      uint64_t decodedBytes, uint64_t maxRatio) {
+  if (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide)
+    throw InputError(fmt::format("{}: claims {} x {} pixels; images may be at most {} x {}",
+                                 path.string(), w, h, kMaxImageSide, kMaxImageSide));
+  std::error_code ec;
+  const uint64_t fileBytes = std::filesystem::file_size(path, ec);
+  if (!ec && decodedBytes / maxRatio > fileBytes)
+    throw InputError(fmt::format(
+        "{}: claims {} x {} pixels, more than a file of {} bytes can hold (truncated or corrupt)",
+        path.string(), w, h, fileBytes));
+}
+
 // libpng reports through callbacks: keep the message for our exception instead of printing it.
 void pngError(png_structp png, png_const_charp message) {
   *static_cast<std::string*>(png_get_error_ptr(png)) = message;
@@ -84,7 +103,7 @@ Image readPng(const std::filesystem::path& path) {
   std::vector<uint8_t> row;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(fmt::format("{}: not a readable PNG: {}", path.string(), pngMessage));
+    throw InputError(fmt::format("{}: not a readable PNG: {}", path.string(), pngMessage));
   }
   png_init_io(png, f.get());
   png_read_info(png, info);
@@ -93,6 +112,9 @@ Image readPng(const std::filesystem::path& path) {
   png_set_strip_alpha(png);
   png_set_gray_to_rgb(png);
   png_read_update_info(png, info);
+  checkDecodedSize(path, png_get_image_width(png, info), png_get_image_height(png, info),
+                   uint64_t(png_get_rowbytes(png, info) + 1) * png_get_image_height(png, info),
+                   kDeflateMaxRatio);
   image = Image(int(png_get_image_width(png, info)), int(png_get_image_height(png, info)));
   row.resize(png_get_rowbytes(png, info));
   for (int y = 0; y < image.height; ++y) {
@@ -127,7 +149,10 @@ void writeExr(const Image& image, const std::filesystem::path& path) {
 Image readExr(const std::filesystem::path& path) {
   Imf::InputFile file(path.c_str());
   const Imath::Box2i dw = file.header().dataWindow();
-  Image image(dw.max.x - dw.min.x + 1, dw.max.y - dw.min.y + 1);
+  const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+  // Half-float channels compress at most deflate's ratio: four bytes of ours per byte decoded.
+  checkDecodedSize(path, w, h, uint64_t(w) * uint64_t(h) * 6, kDeflateMaxRatio);
+  Image image(static_cast<int>(w), static_cast<int>(h));
   char* origin = reinterpret_cast<char*>(image.pixels.data()) -
                  (size_t(dw.min.x) + size_t(dw.min.y) * image.width) * sizeof(Rgb);
   file.setFrameBuffer(rgbSlices(origin, image.width));
@@ -155,12 +180,14 @@ Image readPfm(const std::filesystem::path& path) {
   double scale = 0;
   in >> magic >> w >> h >> scale;
   in.get();  // the single whitespace byte before the raster
-  if (!in || magic != "PF" || w <= 0 || h <= 0 || scale >= 0 || w > (1 << 16) || h > (1 << 16))
-    throw std::runtime_error(fmt::format("{}: not a little-endian colour PFM", path.string()));
+  if (!in || magic != "PF" || w <= 0 || h <= 0 || scale >= 0)
+    throw InputError(fmt::format("{}: not a little-endian colour PFM", path.string()));
+  // The raster is stored raw: the file must hold all of it before we allocate it.
+  checkDecodedSize(path, w, h, uint64_t(w) * uint64_t(h) * sizeof(Rgb), 1);
   Image image(w, h);
   for (int y = h - 1; y >= 0; --y)
     in.read(reinterpret_cast<char*>(&image.at(0, y)), std::streamsize(sizeof(Rgb) * w));
-  if (!in) throw std::runtime_error(fmt::format("{}: truncated PFM", path.string()));
+  if (!in) throw InputError(fmt::format("{}: truncated PFM", path.string()));
   return image;
 }
 
@@ -220,7 +247,14 @@ Image readImage(const std::filesystem::path& path) {
     case ImageFormat::kPng:
       return readPng(path);
     case ImageFormat::kExr:
-      return readExr(path);
+      try {
+        return readExr(path);
+      } catch (const InputError&) {
+        throw;
+      } catch (const std::exception& e) {  // OpenEXR's own exceptions for a malformed file
+        throw InputError(fmt::format("{}: not a readable EXR: {}", path.string(),
+                                     std::string(e.what()).substr(0, 200)));
+      }
     case ImageFormat::kPfm:
       return readPfm(path);
   }

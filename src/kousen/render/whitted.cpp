@@ -14,7 +14,7 @@ constexpr int kMaxShadowCrossings = 64;
 
 Rgb WhittedIntegrator::li(const Ray& cameraRay, RayCounts& counts) const {
   ++counts.camera;
-  Tree tree;
+  Tree tree{.budget = scene_.settings.rayTreeBudget};
   const Rgb c = trace(cameraRay, 0, Rgb{1.0f}, tree, counts);
   counts.truncatedTrees += tree.truncated;
   return c;

@@ -13,11 +13,6 @@ struct SurfaceInteraction;
 // the way to it) drops below the scene's min_weight. Formulas: docs/scene-format.md.
 class WhittedIntegrator final : public Integrator {
  public:
-  // Secondary rays one camera ray may spawn. Weights of 1 (perfect glass that also mirrors)
-  // never fall below min_weight, and such a tree doubles at every level: this keeps a deep
-  // max_depth from hanging the render. Reaching it is counted and reported.
-  static constexpr int kTreeBudget = 1 << 14;
-
   explicit WhittedIntegrator(const Scene& scene) : scene_(scene) {}
   Rgb li(const Ray& cameraRay, RayCounts& counts) const override;
 
@@ -27,7 +22,7 @@ class WhittedIntegrator final : public Integrator {
 
  private:
   struct Tree {
-    int budget = kTreeBudget;
+    int budget;
     bool truncated = false;
   };
   Rgb trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree, RayCounts& counts) const;

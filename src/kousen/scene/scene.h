@@ -33,6 +33,10 @@ struct RenderSettings {
   IntegratorKind integrator = IntegratorKind::kWhitted;
   AcceleratorKind accelerator = AcceleratorKind::kBvh;
   uint64_t seed = 0;
+  // Secondary rays one Whitted camera ray may spawn: weights of 1 (perfect glass that also
+  // mirrors) never fall below min_weight, and such a tree doubles at every level; this keeps a
+  // deep max_depth from hanging the render. Reaching it is counted and reported.
+  int rayTreeBudget = 1 << 14;
 };
 
 struct Scene {

@@ -25,15 +25,17 @@ namespace kousen {
 
 namespace {
 
-constexpr int kMaxImageSide = 1 << 15;
-constexpr int kMaxSpp = 1 << 20;
-constexpr int kMaxDepth = 1000;
-
 class Loader {
  public:
   Loader(Scene& scene, std::filesystem::path baseDir, std::vector<std::string>* warnings,
-         uint64_t memoryBudget)
-      : scene_(scene), baseDir_(std::move(baseDir)), warnings_(warnings), budget_(memoryBudget) {}
+         const Limits& limits)
+      : scene_(scene),
+        baseDir_(std::move(baseDir)),
+        warnings_(warnings),
+        limits_(limits),
+        budget_(limits.memoryBytes) {
+    scene_.settings.rayTreeBudget = limits.rayTree;
+  }
 
   void load(const JsonNode& root) {
     root.allowKeys(
@@ -93,9 +95,17 @@ class Loader {
   void readImage(const JsonNode& n) {
     n.allowKeys({"width", "height", "spp"});
     RenderSettings& s = scene_.settings;
-    if (auto v = n.find("width")) s.width = v->integer(1, kMaxImageSide);
-    if (auto v = n.find("height")) s.height = v->integer(1, kMaxImageSide);
-    if (auto v = n.find("spp")) s.spp = v->integer(1, kMaxSpp);
+    if (auto v = n.find("width")) s.width = limited(*v, 1, limits_.resolution, "resolution");
+    if (auto v = n.find("height")) s.height = limited(*v, 1, limits_.resolution, "resolution");
+    if (auto v = n.find("spp")) s.spp = limited(*v, 1, limits_.spp, "spp");
+  }
+
+  // An integer from `lo` up to a limit the user may raise: past it, the message says how.
+  static int limited(const JsonNode& v, int lo, int limit, const char* name) {
+    if (v.json().is_number_integer() && v.json().get<int64_t>() > limit)
+      v.fail(fmt::format("{} is past the limit of {}; {}", v.json().get<int64_t>(), limit,
+                         Limits::hint(name)));
+    return v.integer(lo, limit);
   }
 
   void readRender(const JsonNode& n) {
@@ -116,7 +126,7 @@ class Loader {
       else
         v->fail(fmt::format("unknown accelerator '{}'; available: bvh, linear", name));
     }
-    if (auto v = n.find("max_depth")) s.maxDepth = v->integer(0, kMaxDepth);
+    if (auto v = n.find("max_depth")) s.maxDepth = limited(*v, 0, limits_.depth, "depth");
     if (auto v = n.find("min_weight")) s.minWeight = v->numberInRange(0, 1);
     if (auto v = n.find("seed")) s.seed = v->unsignedInteger();
   }
@@ -392,6 +402,7 @@ class Loader {
   Scene& scene_;
   std::filesystem::path baseDir_;
   std::vector<std::string>* warnings_;
+  const Limits& limits_;
   uint64_t budget_;
   std::map<std::string, const Material*> named_;
   std::vector<Primitive> primitives_;
@@ -414,7 +425,7 @@ std::pair<int, int> lineAndColumn(const std::string& text, size_t byte) {
 
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
-                        uint64_t memoryBudget) {
+                        const Limits& limits) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/false);
@@ -436,19 +447,19 @@ Scene loadSceneFromText(const std::string& text, const std::string& fileName,
     throw InputError(fmt::format("{}:{}:{}: JSON syntax error: {}", fileName, line, column, what));
   }
   Scene scene;
-  Loader(scene, baseDir, warnings, memoryBudget).load(JsonNode(json, "", fileName));
+  Loader(scene, baseDir, warnings, limits).load(JsonNode(json, "", fileName));
   return scene;
 }
 
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
-                uint64_t memoryBudget) {
+                const Limits& limits) {
   checkReadableFile(file, "scene");
   std::ifstream in(file, std::ios::binary);
   std::stringstream buffer;
   buffer << in.rdbuf();
   std::string text = buffer.str();
   if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte order mark
-  return loadSceneFromText(text, file.string(), file.parent_path(), warnings, memoryBudget);
+  return loadSceneFromText(text, file.string(), file.parent_path(), warnings, limits);
 }
 
 }  // namespace kousen

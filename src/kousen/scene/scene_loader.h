@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "kousen/scene/limits.h"
 #include "kousen/scene/scene.h"
 
 namespace kousen {
@@ -12,14 +13,15 @@ namespace kousen {
 // Reads a Kousen JSON scene (docs/scene-format.md). Throws InputError with a message that names
 // the file, the JSON path of the culprit and what is wrong. Non-fatal remarks (e.g. skipped
 // degenerate triangles) go to `warnings`.
-// Meshes are refused before they are read when their estimated memory (from their file sizes)
-// would take the total past `memoryBudget` bytes.
+// Settings past `limits` are refused with a hint how to raise the limit; meshes are refused
+// before they are read when their estimated memory (from their file sizes) would take the total
+// past `limits.memoryBytes`.
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
-                uint64_t memoryBudget = UINT64_MAX);
+                const Limits& limits = {});
 
 // The same from text in memory; relative mesh paths resolve against `baseDir`.
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
-                        uint64_t memoryBudget = UINT64_MAX);
+                        const Limits& limits = {});
 
 }  // namespace kousen
