@@ -30,7 +30,7 @@ include(GoogleTest)
 gtest_discover_tests(kousen_tests DISCOVERY_TIMEOUT 60)
 
 # End-to-end tests of the command line: they run the real binary.
-add_executable(kousen_cli_tests test_cli.cpp)
+add_executable(kousen_cli_tests test_cli.cpp test_bad_inputs.cpp)
 target_link_libraries(kousen_cli_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
 target_compile_definitions(kousen_cli_tests PRIVATE
   KOUSEN_BINARY="$<TARGET_FILE:kousen>"

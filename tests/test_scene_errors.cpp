@@ -268,6 +268,14 @@ TEST(SceneErrors, LimitsCanBeRaisedAndLowered) {
     EXPECT_NE(error(bad).find("must be an integer from 1 to"), std::string::npos) << bad;
 }
 
+TEST(SceneErrors, MessagesArePrintable) {
+  // Valid UTF-8 passes; stray bytes, truncated sequences and control characters are escaped.
+  EXPECT_EQ(printable("r ≥ 0 'ü'"), "r ≥ 0 'ü'");
+  EXPECT_EQ(printable("a\xff\x01" "b\n"), "a\\xff\\x01b\\x0a");
+  EXPECT_EQ(printable("\xe2\x89"), "\\xe2\\x89");
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");  // an overlong '/'
+}
+
 TEST(SceneErrors, BadTransforms) {
   expectError(
       scene(kCamera, R"({"type": "triangle", "vertices": [[0,0,0],[1,0,0],[0,1,0]], "material": "m",

@@ -14,10 +14,10 @@ int withExitStatus(F&& body) {
   try {
     return body();
   } catch (const InputError& e) {
-    std::fprintf(stderr, "kousen: error: %s\n", e.what());
+    std::fprintf(stderr, "kousen: error: %s\n", printable(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "kousen: error: %s\n", e.what());
+    std::fprintf(stderr, "kousen: error: %s\n", printable(e.what()).c_str());
     return 1;
   }
 }

@@ -109,7 +109,7 @@ int runRender(const RenderOptions& o) {
     if (o.spp) sceneLimits.spp = any;
     if (o.maxDepth) sceneLimits.depth = any;
     Scene scene = loadScene(o.scene, &warnings, sceneLimits);
-    for (const auto& w : warnings) std::fprintf(stderr, "kousen: warning: %s\n", w.c_str());
+    for (const auto& w : warnings) std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
     RenderSettings& s = scene.settings;
     if (o.spp) s.spp = *o.spp;
     if (o.width) s.width = *o.width;

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
 namespace kousen {
 
@@ -16,5 +18,9 @@ class InputError : public std::runtime_error {
 // file (not a folder, and not a device or pipe that could be endless or block). `what` names
 // the kind of file in the message ("mesh", "scene", …).
 void checkReadableFile(const std::filesystem::path& path, const char* what);
+
+// The message with control characters and bytes that are not UTF-8 written as \xNN: messages
+// quote the input, and a binary file's bytes must not reach the terminal raw.
+std::string printable(std::string_view message);
 
 }  // namespace kousen

@@ -18,7 +18,7 @@ namespace {
 // /dev/zero or a FIFO would otherwise hang the reader or fill the memory), nothing is written.
 bool fileExists(const std::string& path, void*) {
   std::error_code ec;
-  return std::filesystem::is_regular_file(path, ec);
+  return std::filesystem::exists(path, ec);  // readWholeFile says why a device is refused
 }
 std::string expandPath(const std::string& path, void*) { return path; }
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
@@ -52,9 +52,10 @@ bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
   return true;
 }
 
-// Why a file cannot be read, as one line.
+// Why a file cannot be read, as one line, without nlohmann's exception tag.
 std::string firstLine(const std::string& s) {
   std::string line = s.substr(0, s.find('\n'));
+  if (line.starts_with("[json.exception")) line.erase(0, line.find("] ") + 2);
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
   return line.empty() ? "malformed file" : line;
 }
@@ -101,8 +102,14 @@ std::string typeName(int type) {
       return "VEC3";
     case TINYGLTF_TYPE_VEC4:
       return "VEC4";
+    case TINYGLTF_TYPE_MAT2:
+      return "MAT2";
+    case TINYGLTF_TYPE_MAT3:
+      return "MAT3";
+    case TINYGLTF_TYPE_MAT4:
+      return "MAT4";
   }
-  return fmt::format("a matrix or unknown type ({})", type);
+  return fmt::format("an unknown type ({})", type);
 }
 
 int componentBytes(int type) {

@@ -4,6 +4,7 @@
 #include <tiny_obj_loader.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -42,11 +43,55 @@ std::string firstLine(const std::string& s) {
   return line.empty() ? "malformed file" : line;
 }
 
+// tinyobjloader reads what it cannot parse as 0 ("nan", "1e999", "x") and indices through
+// atoi, whose overflow is undefined: either would be a silently wrong mesh. So every number of
+// the vertex and face lines is checked first, with the line it is on.
+void checkNumbers(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    const std::string_view l(line);
+    const bool vertex =
+        l.starts_with("v ") || l.starts_with("vn ") || l.starts_with("vt ") || l.starts_with("v\t");
+    const bool face = l.starts_with("f ") || l.starts_with("f\t");
+    if (!vertex && !face) continue;
+    size_t i = l.find_first_of(" \t");
+    while (i < l.size()) {
+      i = l.find_first_not_of(" \t\r", i);
+      if (i == std::string_view::npos) break;
+      const size_t end = std::min(l.find_first_of(" \t\r", i), l.size());
+      const std::string_view token = l.substr(i, end - i);
+      auto fail = [&](const char* what) {
+        throw InputError(fmt::format("{}:{}: '{}' is not {}", path.string(), number, token, what));
+      };
+      if (vertex) {
+        double v = 0;
+        const auto [p, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
+        if (ec != std::errc() || p != token.data() + token.size() || !std::isfinite(v))
+          fail("a finite number");
+      } else {  // v, v/t, v//n, v/t/n: each a non-zero 32-bit integer, or empty
+        for (size_t s = 0; s <= token.size();) {
+          const size_t slash = std::min(token.find('/', s), token.size());
+          const std::string_view part = token.substr(s, slash - s);
+          int32_t v = 0;
+          const auto [p, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+          if (!(part.empty() && s > 0) &&
+              (ec != std::errc() || p != part.data() + part.size() || v == 0))
+            fail("a vertex reference (indices are non-zero 32-bit integers)");
+          s = slash + 1;
+        }
+      }
+      i = end;
+    }
+  }
+}
+
 }  // namespace
 
 MeshFile readObj(const std::filesystem::path& path) {
   const std::string name = path.string();
   checkReadableFile(path, "mesh");
+  checkNumbers(path);
 
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;  // we fan polygons ourselves, after checking every index
@@ -85,8 +130,9 @@ MeshFile readObj(const std::filesystem::path& path) {
   auto vertexFor = [&](const tinyobj::index_t& idx, const std::string& shape, size_t face) {
     auto check = [&](int i, size_t n, const char* what) {
       if (i < 0 || size_t(i) >= n)
-        throw InputError(fmt::format("{}: face {} of '{}' refers to {} {}, but the file has {}",
-                                     name, face + 1, shape, what, i + 1, n));
+        throw InputError(fmt::format("{}: face {}{} refers to {} {}, but the file has {}", name,
+                                     face + 1, shape.empty() ? "" : " of '" + shape + "'", what,
+                                     i + 1, n));
     };
     check(idx.vertex_index, nv, "vertex");
     if (idx.normal_index >= 0) check(idx.normal_index, nn, "normal");
