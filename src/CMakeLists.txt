@@ -5,6 +5,7 @@ add_library(kousen_core
   kousen/geometry/plane.cpp
   kousen/geometry/metaballs.cpp
   kousen/geometry/mesh_shape.cpp
+  kousen/geometry/instance.cpp
   kousen/geometry/sphere_mesh.cpp
   kousen/math/polynomial.cpp
   kousen/accel/linear.cpp

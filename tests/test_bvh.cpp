@@ -6,6 +6,7 @@
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
+#include "kousen/geometry/instance.h"
 #include "kousen/geometry/mesh_shape.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
@@ -256,6 +257,69 @@ TEST(MeshShape, RaysFromInsideAClosedSphereFarFromTheOriginDoNotEscape) {
     escaped += !sphere.intersect(ray);
   }
   EXPECT_LE(escaped, int(rays * 2e-5)) << escaped << " of " << rays << " rays escaped";
+}
+
+// Instances of one mesh (its BVH shared) under non-uniform scales, rotations and translations,
+// in the two-level BVH, against transformed copies of the mesh tested triangle by triangle.
+TEST(Instance, AgreesWithTransformedCopiesTriangleByTriangle) {
+  const auto mesh = makeSphereMesh({0.2f, -0.1f, 0.3f}, 1, 1000, /*bumpy=*/true);
+  const MeshShape base(mesh);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-6, 6), s(0.3f, 2.0f), angle(0, 360);
+  Material m;
+  std::vector<std::unique_ptr<Shape>> owned;
+  std::vector<Primitive> instances, copies;
+  std::vector<Vec3> centres;
+  for (int k = 0; k < 6; ++k) {
+    const Transform t = Transform::scale({s(rng), s(rng), k == 5 ? -s(rng) : s(rng)})
+                            .then(Transform::rotate({u(rng), u(rng), u(rng)}, angle(rng)))
+                            .then(Transform::translate({u(rng), u(rng), u(rng)}));
+    owned.push_back(std::make_unique<Instance>(base, t));
+    instances.push_back({owned.back().get(), &m});
+    centres.push_back(t.point({0.2f, -0.1f, 0.3f}));
+    auto copy = std::make_shared<TriangleMesh>(*mesh);
+    copy->apply(t);
+    for (uint32_t i = 0; i < copy->triangleCount(); ++i) {
+      owned.push_back(std::make_unique<Triangle>(copy, i));
+      copies.push_back({owned.back().get(), &m});
+    }
+  }
+  const BvhAggregate bvh(instances);
+  const LinearAggregate reference(copies);
+  std::normal_distribution<float> g;
+  int hits = 0, disagreements = 0;
+  const int rays = 10000;
+  for (int i = 0; i < rays; ++i) {
+    // Half the rays aimed near an instance's centre, half in random directions.
+    const Vec3 o{u(rng) * 2, u(rng) * 2, u(rng) * 2};
+    Ray ray{o, i % 2 ? centres[i % 6] + Vec3{g(rng), g(rng), g(rng)} * 0.5f - o
+                     : Vec3{g(rng), g(rng), g(rng)}};
+    if (i % 3 == 0) ray.tMax = std::abs(u(rng)) * 2;
+    const auto a = bvh.intersect(ray), b = reference.intersect(ray);
+    EXPECT_EQ(bvh.occluded(ray), bool(a)) << "ray " << i;
+    // Rounding differs between the two (the ray is transformed, not the mesh): a ray through an
+    // edge may find the neighbour, a grazing one may miss. Nothing else may differ.
+    const auto sameTriangle = [&] {  // copy k's triangle i is copies[k · N + i]
+      const size_t k =
+          size_t(std::find_if(instances.begin(), instances.end(),
+                              [&](const Primitive& p) { return p.shape == a->primitive->shape; }) -
+                 instances.begin());
+      return copies[k * mesh->triangleCount() + a->shapeHit.index].shape == b->primitive->shape;
+    };
+    if (bool(a) != bool(b) || (a && !sameTriangle())) {
+      ++disagreements;
+      continue;
+    }
+    if (!a) continue;
+    ++hits;
+    EXPECT_NEAR(a->shapeHit.t, b->shapeHit.t, 1e-4f * b->shapeHit.t) << "ray " << i;
+    const SurfaceInteraction sa = a->surface(ray), sb = b->surface(ray);
+    EXPECT_LT(length(sa.p - sb.p), 1e-4f * (1 + length(sb.p))) << "ray " << i;
+    EXPECT_GT(dot(sa.ng, sb.ng), 0.9999f) << "ray " << i;  // orientation kept, mirrored too
+    EXPECT_GT(dot(sa.ns, sb.ns), 0.999f) << "ray " << i;
+  }
+  EXPECT_GT(hits, rays / 10);
+  EXPECT_LE(disagreements, rays / 1000) << disagreements << " of " << rays;
 }
 
 }  // namespace

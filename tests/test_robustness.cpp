@@ -80,5 +80,62 @@ TEST(SelfIntersection, NoAcneOnALitSphereAtAnyScale) {
   }
 }
 
+// Three placements of one mesh as instances (one BVH, rays moved to its space) render like
+// three copies moved to world space: the same shadows, reflections and no acne.
+TEST(Instances, RenderLikeTransformedCopies) {
+  const std::string transforms[] = {
+      R"([{"scale": [1, 1.5, 1]}, {"translate": [-2.2, 1.5, 0]}])",
+      R"([{"rotate": {"axis": [0, 1, 0], "degrees": 30}}, {"translate": [0, 1, -1]}])",
+      R"([{"scale": [0.7, 0.7, -0.7]}, {"translate": [2, 0.7, 0.5]}])"};
+  std::string instances, copies;
+  for (const std::string& t : transforms) {
+    instances += R"(, {"type": "instance", "of": "ball", "transform": )" + t + "}";
+    copies += R"(, {"type": "mesh", "file": "scenes/models/lowpoly-sphere-smooth.obj",
+                    "material": "shiny", "transform": )" +
+              t + "}";
+  }
+  auto scene = [](const std::string& extra, const std::string& objects) {
+    return R"({"camera": {"eye": [0, 3, 8], "look_at": [0, 1, 0], "fov": 45},
+      "image": {"width": 64, "height": 48}, "ambient": 0.1, "background": [0.1, 0.1, 0.2],
+      "materials": {"shiny": {"diffuse": [0.7, 0.4, 0.2], "specular": 0.5, "reflect": 0.3}},
+      "lights": [{"type": "point", "position": [3, 6, 4], "intensity": 0.9}],)" +
+           extra + R"("objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0],
+                                   "material": {"diffuse": 0.6, "reflect": 0.2}})" +
+           objects + "]}";
+  };
+  const Scene a = test::sceneFromJson(scene(
+      R"("meshes": {"ball": {"file": "scenes/models/lowpoly-sphere-smooth.obj", "material": "shiny"}},)",
+      instances));
+  const Scene b = test::sceneFromJson(scene("", copies));
+  EXPECT_EQ(a.shapes.size(), 1 + 3 + 1u);  // the mesh once, three instances, the plane
+  EXPECT_LT(a.geometryBytesEstimate * 2, b.geometryBytesEstimate);
+  const Image ia = test::renderWhitted(a).image, ib = test::renderWhitted(b).image;
+  EXPECT_LT(differingFraction(ia, ib, 0.02f), 0.005);
+  double sum = 0;  // not trivially equal: the balls are there and lit
+  for (const Rgb& p : ia.pixels) sum += p.x;
+  EXPECT_GT(sum / double(ia.pixels.size()), 0.15);
+}
+
+// An instance scaled by 1e4 far from the origin: its hit points carry the transform's rounding,
+// and shadow rays must start past it (a self-shadowed pixel would be black).
+TEST(Instances, NoAcneWhenScaledUp) {
+  const Scene scene = test::sceneFromJson(R"({
+    "camera": {"eye": [3e5, 2e5, 6e4], "look_at": [3e5, 2e5, 0], "fov": 30},
+    "image": {"width": 64, "height": 64}, "background": [0, 0, 7],
+    "lights": [{"type": "directional", "direction": [0, 0, -1], "intensity": 1}],
+    "meshes": {"ball": {"file": "scenes/models/lowpoly-sphere-flat.obj", "material": {"diffuse": 1}}},
+    "objects": [{"type": "instance", "of": "ball",
+                 "transform": [{"scale": 1e4}, {"translate": [3e5, 2e5, 0]}]}]})");
+  const Image colour = test::renderWhitted(scene).image;
+  int lit = 0, black = 0;
+  for (const Rgb& p : colour.pixels) {
+    if (p == Rgb(0, 0, 7)) continue;
+    ++lit;
+    black += p == Rgb(0.0f);
+  }
+  EXPECT_GT(lit, 500);
+  EXPECT_LT(black, lit / 50) << black << " of " << lit << " visible pixels are black";
+}
+
 }  // namespace
 }  // namespace kousen

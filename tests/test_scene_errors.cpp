@@ -229,6 +229,23 @@ TEST(SceneErrors, MissingOrUnreadableMeshFile) {
               "objects[0].file", "material 'x': Kd must be");
 }
 
+TEST(SceneErrors, BadInstances) {
+  const std::string ball =
+      R"("meshes": {"ball": {"file": "scenes/models/lowpoly-sphere-flat.obj"}})";
+  expectError(scene(kCamera, R"({"type": "instance", "of": "rock"})", ", " + ball), "objects[0].of",
+              "no mesh named 'rock' in \"meshes\" (defined: 'ball')");
+  expectError(scene(kCamera, R"({"type": "instance", "of": "rock"})"), "objects[0].of",
+              "(defined: none)");
+  expectError(scene(kCamera, R"({"type": "instance"})", ", " + ball), "objects[0]",
+              "missing required key 'of'");
+  expectError(scene(kCamera, kSphere, R"(, "meshes": [1])"), "meshes", "expected an object");
+  expectError(scene(kCamera, kSphere, R"(, "meshes": {"b": {"file": "x.obj", "colour": 1}})"),
+              "meshes.b", "unknown key 'colour'");
+  expectError(scene(kCamera, R"({"type": "instance", "of": "ball", "transform": [{"scale": 0}]})",
+                    ", " + ball),
+              "objects[0].transform[0].scale", "must not be zero");
+}
+
 TEST(SceneErrors, OutOfRangeSettings) {
   expectError(scene(kCamera, kSphere, R"(, "image": {"spp": 0})"), "image.spp", "between 1 and");
   expectError(scene(kCamera, kSphere, R"(, "image": {"width": 0})"), "image.width",
@@ -271,7 +288,9 @@ TEST(SceneErrors, LimitsCanBeRaisedAndLowered) {
 TEST(SceneErrors, MessagesArePrintable) {
   // Valid UTF-8 passes; stray bytes, truncated sequences and control characters are escaped.
   EXPECT_EQ(printable("r ≥ 0 'ü'"), "r ≥ 0 'ü'");
-  EXPECT_EQ(printable("a\xff\x01" "b\n"), "a\\xff\\x01b\\x0a");
+  EXPECT_EQ(printable("a\xff\x01"
+                      "b\n"),
+            "a\\xff\\x01b\\x0a");
   EXPECT_EQ(printable("\xe2\x89"), "\\xe2\\x89");
   EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");  // an overlong '/'
 }

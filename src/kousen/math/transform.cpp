@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "kousen/math/float_bits.h"
+
 namespace kousen {
 
 Matrix4 Matrix4::identity() {
@@ -101,6 +103,17 @@ Vec3 Transform::point(const Vec3& p) const {
   for (int i = 0; i < 3; ++i)
     r[i] = m_.m[i][0] * p.x + m_.m[i][1] * p.y + m_.m[i][2] * p.z + m_.m[i][3];
   return r;
+}
+
+Vec3 Transform::point(const Vec3& p, const Vec3& pError, Vec3* error) const {
+  for (int i = 0; i < 3; ++i) {
+    const auto& row = m_.m[i];
+    (*error)[i] = (gamma(3) + 1) * (std::abs(row[0]) * pError.x + std::abs(row[1]) * pError.y +
+                                    std::abs(row[2]) * pError.z) +
+                  gamma(3) * (std::abs(row[0] * p.x) + std::abs(row[1] * p.y) +
+                              std::abs(row[2] * p.z) + std::abs(row[3]));
+  }
+  return point(p);
 }
 
 Vec3 Transform::vector(const Vec3& v) const {

@@ -30,7 +30,13 @@ class Transform {
   // Applies `other` after this transform: (this.then(other))(p) = other(this(p)).
   Transform then(const Transform& other) const;
 
+  Transform inverse() const { return {inv_, m_}; }
+
   Vec3 point(const Vec3& p) const;
+  // The transformed point and, in *error, a bound on its absolute error given the bound
+  // `pError` on p's (pbrt, 3rd ed., sec. 3.9.4): the old error carried through the matrix,
+  // plus the rounding of the products and sums.
+  Vec3 point(const Vec3& p, const Vec3& pError, Vec3* error) const;
   Vec3 vector(const Vec3& v) const;
   Vec3 normal(const Vec3& n) const;  // not normalized
   bool isIdentity() const;

@@ -12,6 +12,7 @@
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
+#include "kousen/geometry/instance.h"
 #include "kousen/geometry/mesh_shape.h"
 #include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/plane.h"
@@ -38,8 +39,8 @@ class Loader {
   }
 
   void load(const JsonNode& root) {
-    root.allowKeys(
-        {"camera", "image", "render", "background", "ambient", "materials", "lights", "objects"});
+    root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights",
+                    "meshes", "objects"});
     readCamera(root["camera"]);
     if (auto n = root.find("image")) readImage(*n);
     if (auto n = root.find("render")) readRender(*n);
@@ -48,6 +49,7 @@ class Loader {
     if (auto n = root.find("materials")) readMaterials(*n);
     if (auto n = root.find("lights"))
       for (size_t i = 0; i < n->size(); ++i) readLight((*n)[i]);
+    if (auto n = root.find("meshes")) readMeshDefinitions(*n);
     const JsonNode objects = root["objects"];
     for (size_t i = 0; i < objects.size(); ++i) readObject(objects[i]);
     for (const auto& m : scene_.materials) scene_.hasShadowFilters |= !m->isOpaqueToShadows();
@@ -252,11 +254,14 @@ class Loader {
       readTriangle(n);
     } else if (type == "mesh") {
       readMesh(n);
+    } else if (type == "instance") {
+      readInstance(n);
     } else if (type == "metaballs") {
       readMetaballs(n);
     } else {
       n["type"].fail(fmt::format(
-          "unknown object type '{}'; available: sphere, plane, triangle, mesh, metaballs", type));
+          "unknown object type '{}'; available: sphere, plane, triangle, mesh, instance, metaballs",
+          type));
     }
   }
 
@@ -312,8 +317,14 @@ class Loader {
         materialRef(n["material"]));
   }
 
-  void readMesh(const JsonNode& n) {
-    n.allowKeys({"type", "file", "material", "transform"});
+  // A mesh read from its file, with a material per face: the definition an object or an
+  // instance places.
+  struct MeshDefinition {
+    std::shared_ptr<TriangleMesh> mesh;
+    std::vector<const Material*> faces;
+  };
+
+  MeshDefinition readMeshFileNode(const JsonNode& n) {
     const JsonNode fileNode = n["file"];
     const std::filesystem::path path = baseDir_ / fileNode.string();
     reserveMemoryFor(path, fileNode);
@@ -330,7 +341,7 @@ class Loader {
       scene_.materials.push_back(std::make_unique<Material>(m));
       fromFile.push_back(scene_.materials.back().get());
     }
-    // One material per face, unless they are all the same.
+    // One material per face: the object's, else the file's, else a grey default.
     std::vector<const Material*> faces(obj.mesh->triangleCount(), override);
     const Material* fallback = nullptr;
     for (size_t t = 0; t < faces.size(); ++t) {
@@ -352,20 +363,70 @@ class Loader {
       warn(fmt::format("{}: {}: skipped {} degenerate triangle(s) of {}", fileNode.file(),
                        fileNode.path(), degenerate, obj.mesh->triangleCount()));
     for (auto& w : obj.warnings) warn(std::move(w));
+    return {std::move(obj.mesh), std::move(faces)};
+  }
 
+  // A mesh shape with its BVH, placed where its primitive says, with its face materials:
+  // `uniform` when all faces share one, else `parts` (kept alive by the scene).
+  struct PlacedMesh {
+    const Shape* shape;
+    const Material* uniform;
+    const Material* const* parts;
+  };
+
+  PlacedMesh buildMesh(MeshDefinition&& d) {
+    auto shape = std::make_unique<MeshShape>(std::move(d.mesh));
+    const Material* first = d.faces[0];
+    const bool uniform =
+        std::all_of(d.faces.begin(), d.faces.end(), [&](const Material* m) { return m == first; });
+    const Material* const* parts =
+        uniform ? nullptr : scene_.partMaterials.emplace_back(std::move(d.faces)).data();
+    const PlacedMesh placed{shape.get(), uniform ? first : nullptr, parts};
+    scene_.shapes.push_back(std::move(shape));
+    return placed;
+  }
+
+  void readMesh(const JsonNode& n) {
+    n.allowKeys({"type", "file", "material", "transform"});
+    MeshDefinition d = readMeshFileNode(n);
     if (scene_.settings.accelerator == AcceleratorKind::kLinear) {
       // The lecture's loop: every triangle an object of its own, tested by every ray.
-      for (uint32_t t = 0; t < obj.mesh->triangleCount(); ++t)
-        if (!obj.mesh->isDegenerate(t)) add(std::make_unique<Triangle>(obj.mesh, t), faces[t]);
+      for (uint32_t t = 0; t < d.mesh->triangleCount(); ++t)
+        if (!d.mesh->isDegenerate(t)) add(std::make_unique<Triangle>(d.mesh, t), d.faces[t]);
       return;
     }
-    auto shape = std::make_unique<MeshShape>(obj.mesh);
-    const Material* first = faces[0];
-    const bool uniform =
-        std::all_of(faces.begin(), faces.end(), [&](const Material* m) { return m == first; });
-    const Material* const* parts = nullptr;
-    if (!uniform) parts = scene_.partMaterials.emplace_back(std::move(faces)).data();
-    primitives_.push_back({shape.get(), uniform ? first : nullptr, parts});
+    const PlacedMesh m = buildMesh(std::move(d));
+    primitives_.push_back({m.shape, m.uniform, m.parts});
+  }
+
+  // "meshes": {"name": {"file": ..., "material": ..., "transform": ...}}: read and given a BVH
+  // once, placed only by instances.
+  void readMeshDefinitions(const JsonNode& n) {
+    n.expectObject();
+    for (const auto& [name, unused] : n.json().items()) {
+      const JsonNode d = n[name];
+      d.allowKeys({"file", "material", "transform"});
+      meshes_.emplace(name, buildMesh(readMeshFileNode(d)));
+    }
+  }
+
+  void readInstance(const JsonNode& n) {
+    n.allowKeys({"type", "of", "material", "transform"});
+    const JsonNode of = n["of"];
+    const std::string name = of.string();
+    const auto it = meshes_.find(name);
+    if (it == meshes_.end()) {
+      std::string defined;
+      for (const auto& [k, v] : meshes_) defined += (defined.empty() ? "'" : ", '") + k + "'";
+      of.fail(fmt::format("no mesh named '{}' in \"meshes\" (defined: {})", name,
+                          defined.empty() ? "none" : defined));
+    }
+    const PlacedMesh& m = it->second;
+    const Transform toWorld = n.has("transform") ? readTransform(n["transform"]) : Transform();
+    auto shape = std::make_unique<Instance>(*m.shape, toWorld);
+    const Material* override = n.has("material") ? materialRef(n["material"]) : nullptr;
+    primitives_.push_back(
+        {shape.get(), override ? override : m.uniform, override ? nullptr : m.parts});
     scene_.shapes.push_back(std::move(shape));
   }
 
@@ -405,6 +466,7 @@ class Loader {
   const Limits& limits_;
   uint64_t budget_;
   std::map<std::string, const Material*> named_;
+  std::map<std::string, PlacedMesh> meshes_;
   std::vector<Primitive> primitives_;
 };
 
