@@ -12,4 +12,4 @@ ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 KOUSEN_BUILD_DIR=build-tsan ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DKOUSEN_SANITIZE=thread -DKOUSEN_BUILD_BENCH=OFF -DKOUSEN_WERROR=ON
 TSAN_OPTIONS=halt_on_error=1 \
-  ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" -R 'Render|Cli|RayBatch|ExampleScenes|Metaballs'
+  ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" -R 'Render|Cli|RayBatch|ExampleScenes|Metaballs|BvhTree'

@@ -14,6 +14,7 @@
 #include "kousen/geometry/triangle.h"
 #include "kousen/material/material.h"
 #include "kousen/scene/obj_reader.h"
+#include "kousen/util/parallel.h"
 
 namespace kousen {
 namespace {
@@ -105,6 +106,48 @@ TEST(Bvh, InvariantsHoldOnARandomSoup) {
   expectInvariants(bvh, soup.prims.size() - 1);
   EXPECT_LE(bvh.tree().stats().maxLeafSize, 8u);
   EXPECT_GT(bvh.tree().stats().sahCost, 0);
+}
+
+// Large subtrees are built concurrently and spliced: the tree must be the one a single thread
+// builds, node for node, and keep the invariants.
+TEST(BvhTree, ParallelBuildEqualsTheSequentialOne) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-100, 100), s(0, 2);
+  std::vector<Bounds3> boxes(100000);
+  for (Bounds3& b : boxes) {
+    b.extend({u(rng), u(rng), u(rng)});
+    b.extend(b.lo + Vec3{s(rng), s(rng), s(rng)});
+  }
+  BvhTree one, two;
+  withWorkers(1, [&] { one = BvhTree(boxes, {.maxLeaf = 4, .packet = 4}); });
+  withWorkers(2, [&] { two = BvhTree(boxes, {.maxLeaf = 4, .packet = 4}); });
+  ASSERT_EQ(one.nodes().size(), two.nodes().size());
+  for (size_t i = 0; i < one.nodes().size(); ++i) {
+    const auto &a = one.nodes()[i], &b = two.nodes()[i];
+    ASSERT_TRUE(a.offset == b.offset && a.count == b.count && a.axis == b.axis &&
+                a.bounds.lo == b.bounds.lo && a.bounds.hi == b.bounds.hi)
+        << "node " << i;
+  }
+  EXPECT_EQ(one.order(), two.order());
+  EXPECT_EQ(one.stats().leaves, two.stats().leaves);
+  EXPECT_EQ(one.stats().depth, two.stats().depth);
+  // Every item in exactly one leaf, every child inside its parent.
+  std::vector<int> seen(boxes.size());
+  const auto& nodes = two.nodes();
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const auto& n = nodes[i];
+    if (n.count) {
+      for (uint32_t k = n.offset; k < n.offset + n.count; ++k) ++seen[two.order()[k]];
+      continue;
+    }
+    for (uint32_t child : {uint32_t(i + 1), n.offset}) {
+      ASSERT_LT(child, nodes.size());
+      EXPECT_TRUE(n.bounds.contains(nodes[child].bounds.lo) &&
+                  n.bounds.contains(nodes[child].bounds.hi))
+          << "node " << i;
+    }
+  }
+  for (size_t k = 0; k < boxes.size(); ++k) ASSERT_EQ(seen[k], 1) << "box " << k;
 }
 
 TEST(Bvh, AgreesWithBruteForceOnSpheresTrianglesAndPlanes) {

@@ -108,7 +108,8 @@ int runRender(const RenderOptions& o) {
     if (o.width || o.height) sceneLimits.resolution = any;
     if (o.spp) sceneLimits.spp = any;
     if (o.maxDepth) sceneLimits.depth = any;
-    Scene scene = loadScene(o.scene, &warnings, sceneLimits);
+    Scene scene;  // its BVHs are built with the render's workers
+    withWorkers(o.threads, [&] { scene = loadScene(o.scene, &warnings, sceneLimits); });
     for (const auto& w : warnings) std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
     RenderSettings& s = scene.settings;
     if (o.spp) s.spp = *o.spp;

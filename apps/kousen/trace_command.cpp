@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "exit_status.h"
 #include "kousen/accel/ray_batch.h"
@@ -24,10 +25,14 @@ int runTrace(const TraceOptions& o) {
   return withExitStatus([&] {
     const MeshFile file = readMeshFile(o.mesh);
     const std::vector<RayRecord> rays = readRays(o.rays);
-    const auto buildStart = std::chrono::steady_clock::now();
-    const MeshShape mesh(file.mesh);
-    const double buildSeconds = secondsSince(buildStart);
     const int threads = workerCount(o.threads);
+    // The build uses the same workers as the trace: the two are compared with Embree's at the
+    // same thread count.
+    const auto buildStart = std::chrono::steady_clock::now();
+    std::optional<MeshShape> built;
+    withWorkers(threads, [&] { built.emplace(file.mesh); });
+    const MeshShape& mesh = *built;
+    const double buildSeconds = secondsSince(buildStart);
     std::vector<double> times;
     std::vector<HitRecord> hits;
     for (int rep = 0; rep < o.reps; ++rep) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 
+#include "kousen/util/parallel.h"
+
 namespace kousen {
 
 namespace {
@@ -12,6 +14,9 @@ constexpr float kTraversalCost = 1.0f;  // relative to one test of an item (or p
 // Below this depth SAH splits as it likes; deeper, splits are by count (depth then grows only
 // by log2 of what is left), so the traversal stack can never overflow.
 constexpr size_t kMaxSahDepth = 64;
+// Subtrees of at least this many items are built concurrently (smaller ones are not worth a
+// task). The tree is the same whatever the number of threads.
+constexpr size_t kParallelItems = 16384;
 
 float area(const Bounds3& b) {
   if (b.lo.x > b.hi.x) return 0;
@@ -36,7 +41,7 @@ BvhTree::BvhTree(const std::vector<Bounds3>& boxes, const Options& options) : op
   for (uint32_t i = 0; i < boxes.size(); ++i)
     items.push_back({boxes[i], (boxes[i].lo + boxes[i].hi) * 0.5f, i});
   nodes_.reserve(2 * items.size());
-  build(items, 0, items.size(), 1);
+  build(items, 0, items.size(), 1, nodes_, stats_);
   order_.reserve(items.size());
   for (const Item& it : items) order_.push_back(it.index);
   const float rootArea = area(nodes_[0].bounds);
@@ -47,10 +52,13 @@ BvhTree::BvhTree(const std::vector<Bounds3>& boxes, const Options& options) : op
   }
 }
 
-uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size_t depth) {
-  stats_.depth = std::max(stats_.depth, depth);
-  const uint32_t nodeIndex = uint32_t(nodes_.size());
-  nodes_.push_back({});
+// Appends the subtree over items[begin, end) to `out`, whose indices are relative to its own
+// start (a concurrently built subtree has a vector of its own, spliced in after).
+uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size_t depth,
+                        std::vector<Node>& out, Stats& stats) const {
+  stats.depth = std::max(stats.depth, depth);
+  const uint32_t nodeIndex = uint32_t(out.size());
+  out.push_back({});
   Bounds3 bounds, centroids;
   for (size_t i = begin; i < end; ++i) {
     bounds = merge(bounds, items[i].bounds);
@@ -58,9 +66,9 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
   }
   const size_t n = end - begin;
   auto makeLeaf = [&] {
-    nodes_[nodeIndex] = {bounds, uint32_t(begin), uint16_t(n), 0};
-    ++stats_.leaves;
-    stats_.maxLeafSize = std::max(stats_.maxLeafSize, n);
+    out[nodeIndex] = {bounds, uint32_t(begin), uint16_t(n), 0};
+    ++stats.leaves;
+    stats.maxLeafSize = std::max(stats.maxLeafSize, n);
     return nodeIndex;
   };
   if (n == 1) return makeLeaf();
@@ -116,9 +124,35 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
                              [&](const Item& item) { return binOf(item, bestAxis) < bestSplit; });
     mid = size_t(it - items.begin());
   }
-  build(items, begin, mid, depth + 1);
-  const uint32_t second = build(items, mid, end, depth + 1);
-  nodes_[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
+  if (n < kParallelItems) {
+    build(items, begin, mid, depth + 1, out, stats);
+    const uint32_t second = build(items, mid, end, depth + 1, out, stats);
+    out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
+    return nodeIndex;
+  }
+  // The two halves partition disjoint ranges of `items`: build them side by side, then splice.
+  std::vector<Node> left, right;
+  Stats leftStats, rightStats;
+  left.reserve(2 * (mid - begin));
+  right.reserve(2 * (end - mid));
+  parallelInvoke([&] { build(items, begin, mid, depth + 1, left, leftStats); },
+                 [&] { build(items, mid, end, depth + 1, right, rightStats); });
+  auto splice = [&](const std::vector<Node>& part) {
+    const uint32_t base = uint32_t(out.size());
+    for (Node node : part) {
+      if (!node.count) node.offset += base;  // an interior node's second child moves too
+      out.push_back(node);
+    }
+  };
+  splice(left);
+  const uint32_t second = uint32_t(out.size());
+  splice(right);
+  out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
+  for (const Stats& s : {leftStats, rightStats}) {
+    stats.leaves += s.leaves;
+    stats.maxLeafSize = std::max(stats.maxLeafSize, s.maxLeafSize);
+    stats.depth = std::max(stats.depth, s.depth);
+  }
   return nodeIndex;
 }
 

@@ -52,7 +52,8 @@ class BvhTree {
 
  private:
   struct Item;
-  uint32_t build(std::vector<Item>& items, size_t begin, size_t end, size_t depth);
+  uint32_t build(std::vector<Item>& items, size_t begin, size_t end, size_t depth,
+                 std::vector<Node>& out, Stats& stats) const;
 
   std::vector<Node> nodes_;
   std::vector<uint32_t> order_;

@@ -9,6 +9,7 @@
 #else
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 #endif
 
@@ -37,6 +38,25 @@ void parallelFor(size_t n, size_t grain, int threads,
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, grain),
                       [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
   });
+#endif
+}
+
+void parallelInvoke(const std::function<void()>& a, const std::function<void()>& b) {
+#ifdef KOUSEN_PARALLEL_STD_THREADS
+  std::thread second(b);
+  a();
+  second.join();
+#else
+  tbb::parallel_invoke(a, b);
+#endif
+}
+
+void withWorkers(int threads, const std::function<void()>& f) {
+#ifdef KOUSEN_PARALLEL_STD_THREADS
+  (void)threads;
+  f();
+#else
+  tbb::task_arena(workerCount(threads)).execute(f);
 #endif
 }
 

@@ -12,6 +12,13 @@ namespace kousen {
 void parallelFor(size_t n, size_t grain, int threads,
                  const std::function<void(size_t begin, size_t end)>& body);
 
+// Runs a and b, concurrently when a worker is free (oneTBB's parallel_invoke; a second
+// std::thread in ThreadSanitizer builds). For recursive divide and conquer.
+void parallelInvoke(const std::function<void()>& a, const std::function<void()>& b);
+
+// Runs f with at most `threads` workers (0: all) for the parallel calls inside it.
+void withWorkers(int threads, const std::function<void()>& f);
+
 // The number of workers parallelFor uses for `threads`.
 int workerCount(int threads);
 
