@@ -8,6 +8,7 @@ add_executable(kousen_tests
   test_optics.cpp
   test_transform.cpp
   test_pixel_sampler.cpp
+  test_sampler.cpp
   test_whitted.cpp
   test_render.cpp
   test_robustness.cpp

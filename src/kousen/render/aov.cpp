@@ -15,7 +15,7 @@ std::optional<Aov> parseAov(const std::string& name) {
 
 bool aovIsData(Aov aov) { return aov != Aov::kAlbedo && aov != Aov::kHitmask; }
 
-Rgb AovIntegrator::li(const Ray& ray, RayCounts& counts) const {
+Rgb AovIntegrator::li(const Ray& ray, Sampler&, RayCounts& counts) const {
   ++counts.camera;
   const auto hit = scene_.aggregate->intersect(ray);
   if (!hit) return Rgb{0.0f};

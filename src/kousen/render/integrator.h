@@ -3,14 +3,16 @@
 
 #include "kousen/geometry/ray.h"
 #include "kousen/render/ray_counts.h"
+#include "kousen/render/sampler.h"
 
 namespace kousen {
 
 class Integrator {
  public:
   virtual ~Integrator() = default;
-  // The value carried back along a camera ray (colour, or an AOV). Must be thread-safe.
-  virtual Rgb li(const Ray& cameraRay, RayCounts& counts) const = 0;
+  // The value carried back along a camera ray (colour, or an AOV), with `sampler` for the
+  // random decisions of this sample. Must be thread-safe.
+  virtual Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const = 0;
 };
 
 }  // namespace kousen

@@ -12,7 +12,7 @@ namespace {
 constexpr int kMaxShadowCrossings = 64;
 }  // namespace
 
-Rgb WhittedIntegrator::li(const Ray& cameraRay, RayCounts& counts) const {
+Rgb WhittedIntegrator::li(const Ray& cameraRay, Sampler&, RayCounts& counts) const {
   ++counts.camera;
   Tree tree{.budget = scene_.settings.rayTreeBudget};
   const Rgb c = trace(cameraRay, 0, Rgb{1.0f}, tree, counts);

@@ -14,7 +14,8 @@ struct SurfaceInteraction;
 class WhittedIntegrator final : public Integrator {
  public:
   explicit WhittedIntegrator(const Scene& scene) : scene_(scene) {}
-  Rgb li(const Ray& cameraRay, RayCounts& counts) const override;
+  // Deterministic: the lecture computes the whole ray tree, and draws nothing at random.
+  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const override;
 
   // What fraction of a light's intensity reaches `si` along `shadowRay` (1 unblocked, 0 by an
   // opaque occluder, filtered by see-through and refracting occluders in between).

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+
+#include "kousen/math/vec.h"
+
+namespace kousen {
+
+// The random numbers one sample of one pixel consumes, dimension after dimension (camera
+// jitter, then per bounce: light choice, light point, direction, Russian roulette, ...).
+// Each pair of dimensions is the first two dimensions of the Sobol sequence, Owen-scrambled
+// (by a hash that keeps the nested stratification, after Burley 2020), and with its index
+// shuffled the same way so that pairs are independent of each other. Over a pixel's first 2^k
+// samples, every pair is stratified in every 2^a × 2^b grid with a + b = k, and every value is
+// uniform on [0, 1). Each value is a pure function of (pixel seed, sample index, dimension):
+// images are the same on any number of threads and a render can continue to more samples.
+class Sampler {
+ public:
+  Sampler(uint64_t pixelSeed, uint32_t sampleIndex) : seed_(pixelSeed), index_(sampleIndex) {}
+
+  float get1D() { return get2D().x; }  // a pair of its own: stratified in one dimension
+  Vec2 get2D();
+
+ private:
+  uint64_t seed_;
+  uint32_t index_;
+  uint32_t pair_ = 0;
+};
+
+// Owen scrambling of a 32-bit fraction: flips of each bit that depend only on the bits above
+// it, chosen by `seed`. Keeps (0, m, 2)-net stratification; exposed for tests.
+uint32_t owenScramble(uint32_t bits, uint32_t seed);
+
+// The first two dimensions of the Sobol sequence, as 32-bit fractions.
+uint32_t sobol0(uint32_t index);
+uint32_t sobol1(uint32_t index);
+
+}  // namespace kousen
