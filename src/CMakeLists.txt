@@ -25,6 +25,7 @@ add_library(kousen_core
   kousen/scene/mesh_file.cpp
   kousen/scene/scene_loader.cpp
   kousen/render/whitted.cpp
+  kousen/render/path.cpp
   kousen/render/aov.cpp
   kousen/render/pixel_sampler.cpp
   kousen/render/sampler.cpp

@@ -16,6 +16,7 @@
 #include "kousen/math/hash.h"
 #include "kousen/render/aov.h"
 #include "kousen/render/checkpoint.h"
+#include "kousen/render/path.h"
 #include "kousen/render/renderer.h"
 #include "kousen/render/whitted.h"
 #include "kousen/scene/error.h"
@@ -133,6 +134,8 @@ int runRender(const RenderOptions& o) {
     std::unique_ptr<Integrator> integrator;
     if (aov)
       integrator = std::make_unique<AovIntegrator>(scene, *aov);
+    else if (s.integrator == IntegratorKind::kPath)
+      integrator = std::make_unique<PathIntegrator>(scene);
     else
       integrator = std::make_unique<WhittedIntegrator>(scene);
 

@@ -43,4 +43,11 @@ bool BvhAggregate::occluded(const Ray& ray) const {
   return hit;
 }
 
+std::vector<const Primitive*> BvhAggregate::primitives() const {
+  std::vector<const Primitive*> all;
+  for (const auto* part : {&bounded_, &unbounded_})
+    for (const Primitive& p : *part) all.push_back(&p);
+  return all;
+}
+
 }  // namespace kousen

@@ -15,6 +15,7 @@ class BvhAggregate final : public Aggregate {
 
   std::optional<Hit> intersect(const Ray& ray) const override;
   bool occluded(const Ray& ray) const override;
+  std::vector<const Primitive*> primitives() const override;
 
   const BvhTree& tree() const { return tree_; }
   // In tree order: the tree's leaf slot i holds bounded()[i].

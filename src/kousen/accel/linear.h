@@ -15,6 +15,11 @@ class LinearAggregate final : public Aggregate {
 
   std::optional<Hit> intersect(const Ray& ray) const override;
   bool occluded(const Ray& ray) const override;
+  std::vector<const Primitive*> primitives() const override {
+    std::vector<const Primitive*> all;
+    for (const Primitive& p : primitives_) all.push_back(&p);
+    return all;
+  }
 
  private:
   std::vector<Primitive> primitives_;

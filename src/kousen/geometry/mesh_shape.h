@@ -21,6 +21,10 @@ class MeshShape final : public Shape {
     return triangleSurface(*mesh_, hit.index, hit);
   }
   Bounds3 bounds() const override { return bounds_; }
+  uint32_t sampledParts() const override { return uint32_t(mesh_->triangleCount()); }
+  AreaSample sampleArea(uint32_t part, const Vec2& u) const override {
+    return sampleTriangle(*mesh_, part, u);
+  }
 
   const TriangleMesh& mesh() const { return *mesh_; }
   // Triangles left out of the tree because they have no area (they can never be hit).

@@ -28,6 +28,13 @@ struct SurfaceInteraction {
   Vec2 uv;
 };
 
+// A point on a surface drawn uniformly by area (for light sampling): its unit geometric normal,
+// and the area it was drawn from.
+struct AreaSample {
+  Vec3 p, n;
+  float area = 0;
+};
+
 class Shape {
  public:
   virtual ~Shape() = default;
@@ -38,6 +45,12 @@ class Shape {
   virtual SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const = 0;
   // Infinite for unbounded shapes (planes).
   virtual Bounds3 bounds() const = 0;
+
+  // For shapes that can emit light: how many parts they are sampled by (a mesh's triangles),
+  // and a point of part `part` uniformly by area from u ∈ [0,1)², with its unit geometric
+  // normal and the part's area. Shapes that cannot be sampled have no parts.
+  virtual uint32_t sampledParts() const { return 0; }
+  virtual AreaSample sampleArea(uint32_t /*part*/, const Vec2& /*u*/) const { return {}; }
 };
 
 }  // namespace kousen

@@ -1,6 +1,8 @@
 #include "kousen/geometry/sphere.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "kousen/math/float_bits.h"
 
@@ -48,5 +50,13 @@ SurfaceInteraction Sphere::surface(const Ray& ray, const ShapeHit& hit) const {
 }
 
 Bounds3 Sphere::bounds() const { return {center_ - Vec3{radius_}, center_ + Vec3{radius_}}; }
+
+AreaSample Sphere::sampleArea(uint32_t, const Vec2& u) const {
+  // Archimedes: z uniform in [−1, 1] and φ uniform is uniform on the sphere.
+  const float z = 1 - 2 * u.x, r = std::sqrt(std::max(0.0f, 1 - z * z));
+  const float phi = 2 * std::numbers::pi_v<float> * u.y;
+  const Vec3 n{r * std::cos(phi), r * std::sin(phi), z};
+  return {center_ + n * radius_, n, 4 * std::numbers::pi_v<float> * radius_ * radius_};
+}
 
 }  // namespace kousen

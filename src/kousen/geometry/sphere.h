@@ -11,6 +11,8 @@ class Sphere final : public Shape {
   std::optional<ShapeHit> intersect(const Ray& ray) const override;
   SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const override;
   Bounds3 bounds() const override;
+  uint32_t sampledParts() const override { return 1; }
+  AreaSample sampleArea(uint32_t part, const Vec2& u) const override;
 
   const Vec3& center() const { return center_; }
   float radius() const { return radius_; }

@@ -62,4 +62,15 @@ Bounds3 Triangle::bounds() const {
   return b;
 }
 
+AreaSample sampleTriangle(const TriangleMesh& mesh, uint32_t index, const Vec2& u) {
+  const uint32_t* idx = &mesh.indices[3 * index];
+  const Vec3 &p0 = mesh.positions[idx[0]], &p1 = mesh.positions[idx[1]],
+             &p2 = mesh.positions[idx[2]];
+  const float s = std::sqrt(u.x);
+  const float b1 = s * (1 - u.y), b2 = s * u.y;  // uniform over the triangle
+  const Vec3 c = cross(p1 - p0, p2 - p0);
+  const float twiceArea = length(c);
+  return {p0 + (p1 - p0) * b1 + (p2 - p0) * b2, c / twiceArea, 0.5f * twiceArea};
+}
+
 }  // namespace kousen

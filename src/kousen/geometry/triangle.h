@@ -59,6 +59,9 @@ inline std::optional<ShapeHit> intersectTriangle(const Ray& ray, const Vec3& p0,
 // Point, error bound, normals and uv of a hit on triangle `index` of `mesh`.
 SurfaceInteraction triangleSurface(const TriangleMesh& mesh, uint32_t index, const ShapeHit& hit);
 
+// A point of triangle `index` uniformly by area (the square-root warp of u), normal V1 × V2.
+AreaSample sampleTriangle(const TriangleMesh& mesh, uint32_t index, const Vec2& u);
+
 // One triangle of a mesh as a shape of its own (the brute-force reference; meshes are rendered
 // through MeshShape).
 class Triangle final : public Shape {
@@ -71,6 +74,10 @@ class Triangle final : public Shape {
     return triangleSurface(*mesh_, index_, hit);
   }
   Bounds3 bounds() const override;
+  uint32_t sampledParts() const override { return 1; }
+  AreaSample sampleArea(uint32_t, const Vec2& u) const override {
+    return sampleTriangle(*mesh_, index_, u);
+  }
 
  private:
   const Vec3& vertex(int k) const { return mesh_->positions[mesh_->indices[3 * index_ + k]]; }

@@ -17,6 +17,18 @@ struct Material {
   Rgb transmit{0.0f};      // k_t, refraction (bent by ior)
   Rgb transparency{0.0f};  // τ, see-through without bending (the lecture's "extension of the ray")
   float ior = 1;           // refractive index of the inside; the outside is vacuum (1)
+  Rgb emission{0.0f};      // radiance emitted in every direction of its sides: an area light
+  // Which side emits: the front is where the geometric normal points (outside a sphere, the
+  // side a triangle's vertices run counter-clockwise on).
+  enum class Sides { kFront, kBack, kBoth } emissionSides = Sides::kFront;
+
+  // The radiance leaving a surface with geometric normal ng towards w.
+  Rgb emitted(const Vec3& ng, const Vec3& w) const {
+    const float side = dot(ng, w);
+    const bool lit =
+        emissionSides == Sides::kBoth || (emissionSides == Sides::kFront ? side > 0 : side < 0);
+    return lit ? emission : Rgb{0.0f};
+  }
 
   // How much light a shadow ray keeps when it passes through this surface.
   Rgb shadowFilter() const { return min(transparency + transmit, Rgb{1.0f}); }

@@ -58,7 +58,8 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
       specular += m.specular * incident * std::pow(rv, m.shininess);
   }
   // See-through surfaces show their own body colour only in the part that is not see-through.
-  return (Rgb{1.0f} - m.transparency) * (m.ambient * scene_.ambient + diffuse) + specular;
+  return (Rgb{1.0f} - m.transparency) * (m.ambient * scene_.ambient + diffuse) + specular +
+         m.emitted(si.ng, toEye);
 }
 
 Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree,

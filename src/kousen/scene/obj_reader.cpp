@@ -35,6 +35,7 @@ Material fromMtl(const tinyobj::material_t& m, const std::string& file) {
   if (!(m.dissolve >= 0 && m.dissolve <= 1))
     throw InputError(fmt::format("{}: material '{}': d must be between 0 and 1", file, m.name));
   out.transparency = Rgb{1.0f - float(m.dissolve)};
+  out.emission = colour(m.emission, "Ke");
   return out;
 }
 

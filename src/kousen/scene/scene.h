@@ -23,7 +23,7 @@ struct CameraSpec {
   Camera make(int width, int height) const;
 };
 
-enum class IntegratorKind { kWhitted };
+enum class IntegratorKind { kWhitted, kPath };
 enum class AcceleratorKind { kBvh, kLinear };
 
 struct RenderSettings {

@@ -115,9 +115,12 @@ class Loader {
     RenderSettings& s = scene_.settings;
     if (auto v = n.find("integrator")) {
       const std::string name = v->string();
-      if (name != "whitted")
-        v->fail(fmt::format("unknown integrator '{}'; available: whitted", name));
-      s.integrator = IntegratorKind::kWhitted;
+      if (name == "whitted")
+        s.integrator = IntegratorKind::kWhitted;
+      else if (name == "path")
+        s.integrator = IntegratorKind::kPath;
+      else
+        v->fail(fmt::format("unknown integrator '{}'; available: whitted, path", name));
     }
     if (auto v = n.find("accelerator")) {
       const std::string name = v->string();
@@ -145,7 +148,7 @@ class Loader {
 
   std::unique_ptr<Material> readMaterial(const JsonNode& n) {
     n.allowKeys({"type", "ambient", "diffuse", "specular", "shininess", "reflect", "transmit",
-                 "transparency", "ior"});
+                 "transparency", "ior", "emission", "emission_sides"});
     if (auto t = n.find("type"); t && t->string() != "phong")
       t->fail(fmt::format("unknown material type '{}'; available: phong", t->string()));
     auto m = std::make_unique<Material>();
@@ -159,6 +162,18 @@ class Loader {
     if (auto v = n.find("transmit")) m->transmit = v->colour(1);
     if (auto v = n.find("transparency")) m->transparency = v->colour(1);
     if (auto v = n.find("ior")) m->ior = v->numberInRange(0, 1e6f, true);
+    if (auto v = n.find("emission")) m->emission = v->colour();
+    if (auto v = n.find("emission_sides")) {
+      const std::string sides = v->string();
+      if (sides == "front")
+        m->emissionSides = Material::Sides::kFront;
+      else if (sides == "back")
+        m->emissionSides = Material::Sides::kBack;
+      else if (sides == "both")
+        m->emissionSides = Material::Sides::kBoth;
+      else
+        v->fail(fmt::format("unknown side '{}'; available: front, back, both", sides));
+    }
     return m;
   }
 

@@ -1,0 +1,196 @@
+#include "kousen/render/path.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "kousen/geometry/spawn.h"
+#include "kousen/render/optics.h"
+
+namespace kousen {
+
+namespace {
+
+constexpr float kInvPi = std::numbers::inv_pi_v<float>;
+constexpr int kRouletteDepth = 3;
+
+float luminance(const Rgb& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+float powerHeuristic(float f, float g) { return f * f / (f * f + g * g); }
+
+// Cosine-weighted direction about n (Malley: a uniform disc point lifted to the hemisphere).
+Vec3 cosineHemisphere(const Vec3& n, const Vec2& u) {
+  const float r = std::sqrt(u.x), phi = 2 * std::numbers::pi_v<float> * u.y;
+  const float x = r * std::cos(phi), y = r * std::sin(phi), z = std::sqrt(std::max(0.0f, 1 - u.x));
+  // An orthonormal basis about n (Duff et al. 2017).
+  const float sign = std::copysign(1.0f, n.z), a = -1 / (sign + n.z), b = n.x * n.y * a;
+  const Vec3 t{1 + sign * n.x * n.x * a, sign * b, -sign * n.x};
+  const Vec3 s{b, sign + n.y * n.y * a, -n.y};
+  return normalize(t * x + s * y + n * z);
+}
+
+// Fresnel reflectance of unpolarized light at a smooth dielectric boundary; `r` = n1/n2 and
+// cosI the cosine on the incoming side. 1 under total internal reflection.
+float fresnelDielectric(float cosI, float r) {
+  const float sin2T = r * r * (1 - cosI * cosI);
+  if (sin2T >= 1) return 1;
+  const float cosT = std::sqrt(1 - sin2T);
+  const float rs = (r * cosI - cosT) / (r * cosI + cosT);
+  const float rp = (cosI - r * cosT) / (cosI + r * cosT);
+  return 0.5f * (rs * rs + rp * rp);
+}
+
+}  // namespace
+
+PathIntegrator::PathIntegrator(const Scene& scene, Strategy strategy)
+    : scene_(scene), strategy_(strategy) {
+  double total = 0;
+  for (const Primitive* p : scene.aggregate->primitives()) {
+    const uint32_t parts = p->shape->sampledParts();
+    for (uint32_t k = 0; k < parts; ++k) {
+      const Material* m = p->partMaterials ? p->partMaterials[k] : p->material;
+      if (maxComponent(m->emission) <= 0) continue;
+      const float area = p->shape->sampleArea(k, {0.5f, 0.5f}).area;
+      if (!(area > 0) || !std::isfinite(area)) continue;  // a degenerate triangle emits nothing
+      emitterOf_[p][k] = uint32_t(emitters_.size());
+      emitters_.push_back({p, k, m, area});
+      total += double(luminance(m->emission)) * area;
+      cdf_.push_back(float(total));
+    }
+  }
+  for (float& c : cdf_) c = float(c / total);
+  if (!cdf_.empty()) cdf_.back() = 1;
+}
+
+float PathIntegrator::lightPdf(const Primitive* primitive, uint32_t part, const Vec3& from,
+                               const SurfaceInteraction& hit) const {
+  const auto it = emitterOf_.find(primitive);
+  if (it == emitterOf_.end()) return 0;
+  const auto jt = it->second.find(part);
+  if (jt == it->second.end()) return 0;
+  const uint32_t e = jt->second;
+  const float choice = cdf_[e] - (e ? cdf_[e - 1] : 0);
+  const Vec3 w = hit.p - from;
+  const float dist2 = dot(w, w);
+  const float cosL = std::abs(dot(hit.ng, w)) / std::sqrt(dist2);
+  return cosL > 0 ? choice * dist2 / (cosL * emitters_[e].area) : 0;
+}
+
+Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Vec3& n, const Vec3& ng,
+                                const Rgb& kd, float diffuseChoice, Sampler& sampler,
+                                RayCounts& counts) const {
+  Rgb sum{0.0f};
+  for (const auto& light : scene_.lights) {  // delta lights: only light sampling finds them
+    const LightSample ls = light->sample(si.p);
+    const float cosine = dot(n, ls.wi);
+    if (cosine <= 0 || dot(ng, ls.wi) <= 0) continue;
+    ++counts.shadow;
+    const Ray shadow = ls.atInfinity ? spawnRay(si, ls.wi) : spawnRayTo(si, ls.position);
+    if (!scene_.aggregate->occluded(shadow)) sum += kd * kInvPi * ls.intensity * cosine;
+  }
+  if (emitters_.empty() || strategy_ == Strategy::kBsdfOnly) return sum;
+
+  const float u = sampler.get1D();
+  const uint32_t e = uint32_t(std::min<size_t>(
+      size_t(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()), cdf_.size() - 1));
+  const Emitter& em = emitters_[e];
+  const AreaSample a = em.primitive->shape->sampleArea(em.part, sampler.get2D());
+  Vec3 wi = a.p - si.p;
+  const float dist2 = dot(wi, wi);
+  if (!(dist2 > 0)) return sum;
+  wi = wi / std::sqrt(dist2);
+  const float cosine = dot(n, wi), cosL = std::abs(dot(a.n, wi));
+  const Rgb le = em.material->emitted(a.n, -wi);
+  if (cosine <= 0 || dot(ng, wi) <= 0 || cosL <= 0 || maxComponent(le) <= 0) return sum;
+  const float choice = cdf_[e] - (e ? cdf_[e - 1] : 0);
+  const float pdf = choice * dist2 / (cosL * em.area);
+  ++counts.shadow;
+  Ray shadow = spawnRayTo(si, a.p);
+  shadow.tMax = 1 - 1e-4f;  // stop short of the emitter itself
+  if (scene_.aggregate->occluded(shadow)) return sum;
+  const float weight =
+      strategy_ == Strategy::kMis ? powerHeuristic(pdf, diffuseChoice * cosine * kInvPi) : 1;
+  return sum + kd * kInvPi * le * (cosine * weight / pdf);
+}
+
+Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const {
+  ++counts.camera;
+  Rgb radiance{0.0f}, beta{1.0f};
+  Ray ray = cameraRay;
+  bool delta = true;  // the camera ray, and rays after a mirror or dielectric: no MIS
+  float bsdfPdf = 0;  // solid-angle pdf of the last diffuse bounce (for MIS)
+  Vec3 from = ray.o;  // where the current ray left
+  for (int depth = 0;; ++depth) {
+    const auto hit = scene_.aggregate->intersect(ray);
+    if (!hit) {
+      radiance += beta * scene_.background;
+      break;
+    }
+    const SurfaceInteraction si = hit->surface(ray);
+    const Material& m = *hit->material();
+    if (const Rgb le = m.emitted(si.ng, -ray.d); maxComponent(le) > 0) {
+      float weight = 1;
+      if (!delta && strategy_ == Strategy::kLightOnly)
+        weight = lightPdf(hit->primitive, hit->shapeHit.index, from, si) > 0 ? 0 : 1;
+      else if (!delta && strategy_ == Strategy::kMis)
+        weight = powerHeuristic(bsdfPdf, lightPdf(hit->primitive, hit->shapeHit.index, from, si));
+      radiance += beta * le * weight;
+    }
+    if (depth >= scene_.settings.maxDepth) break;
+
+    const Vec3 d = normalize(ray.d);
+    const Vec3 n = faceForward(si.ns, -d), ng = faceForward(si.ng, -d);
+    const Rgb kd = (Rgb{1.0f} - m.transparency) * m.diffuse;
+    const float wd = luminance(kd), wr = luminance(m.reflect), wt = luminance(m.transmit),
+                wp = luminance(m.transparency);
+    const float total = wd + wr + wt + wp;
+    if (!(total > 0)) break;
+    if (wd > 0) radiance += beta * directLight(si, n, ng, kd, wd / total, sampler, counts);
+
+    const float u = sampler.get1D() * total;
+    Vec3 wi;
+    if (u < wd) {
+      wi = cosineHemisphere(n, sampler.get2D());
+      if (dot(wi, ng) <= 0) break;  // the shading normal leans past the surface
+      beta *= kd * (total / wd);    // f·cos/pdf = (kd/π)·cos / ((wd/total)·cos/π)
+      bsdfPdf = wd / total * dot(wi, n) * kInvPi;
+      delta = false;
+      ++counts.reflection;
+    } else if (u < wd + wr) {
+      wi = reflect(d, n);
+      beta *= m.reflect * (total / wr);
+      delta = true;
+      ++counts.reflection;
+    } else if (u < wd + wr + wt) {
+      // Reflect or refract in proportion to the Fresnel terms: the choice cancels them.
+      const bool entering = dot(d, si.ng) < 0;
+      const float r = entering ? 1 / m.ior : m.ior;
+      const auto refracted = refract(d, n, r);
+      const float fr = refracted ? fresnelDielectric(-dot(d, n), r) : 1;
+      if (sampler.get1D() < fr) {
+        wi = reflect(d, n);
+        ++counts.reflection;
+      } else {
+        wi = normalize(*refracted);
+        ++counts.refraction;
+      }
+      beta *= m.transmit * (total / wt);
+      delta = true;
+    } else {
+      wi = d;
+      beta *= m.transparency * (total / wp);
+      delta = true;
+      ++counts.transparency;
+    }
+    if (depth + 1 >= kRouletteDepth) {
+      const float survive = std::min(1.0f, maxComponent(beta));
+      if (!(survive > 0) || sampler.get1D() >= std::max(survive, 0.05f)) break;
+      beta = beta / std::max(survive, 0.05f);
+    }
+    from = si.p;
+    ray = spawnRay(si, wi);
+  }
+  return radiance;
+}
+
+}  // namespace kousen

@@ -1,0 +1,58 @@
+#pragma once
+
+#include <unordered_map>
+#include <vector>
+
+#include "kousen/material/material.h"
+#include "kousen/render/integrator.h"
+#include "kousen/scene/scene.h"
+
+namespace kousen {
+
+// Unidirectional path tracing of the rendering equation. At every diffuse vertex the direct
+// light is estimated twice and the two combined by multiple importance sampling (Veach's power
+// heuristic): a point on an emitter chosen by power, and the direction the BSDF samples (whose
+// hit on an emitter is the second estimate). Point and directional lights, which no direction
+// can hit, are sampled at every diffuse vertex. Paths end by Russian roulette after three
+// bounces, or at max_depth.
+//
+// The material's lobes, each chosen with probability in proportion to its weight: Lambertian
+// diffuse (1 − τ)·k_d/π, a perfect mirror k_r, a smooth dielectric k_t (Fresnel reflection or
+// refraction by `ior`), and straight pass-through τ. `emission` is radiance from both sides.
+// The background is a constant environment seen by escaping paths; `ambient` and the Phong
+// highlight are Whitted-only and ignored here.
+class PathIntegrator final : public Integrator {
+ public:
+  // How direct light from emitters is estimated; all three converge to the same image.
+  enum class Strategy { kMis, kLightOnly, kBsdfOnly };
+
+  explicit PathIntegrator(const Scene& scene, Strategy strategy = Strategy::kMis);
+  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const override;
+
+  // The emitters light sampling chooses from (a mesh's emissive triangles each one).
+  size_t emitterCount() const { return emitters_.size(); }
+
+ private:
+  struct Emitter {
+    const Primitive* primitive;
+    uint32_t part;
+    const Material* material;
+    float area;
+  };
+  // Direct light at a diffuse vertex with albedo `kd` (BSDF kd/π) whose diffuse lobe is chosen
+  // with probability `diffuseChoice`.
+  Rgb directLight(const SurfaceInteraction& si, const Vec3& n, const Vec3& ng, const Rgb& kd,
+                  float diffuseChoice, Sampler& sampler, RayCounts& counts) const;
+  // The solid-angle density with which light sampling would have picked `hitPoint` on the
+  // emitter `e` seen from `from` (0 for surfaces light sampling does not know).
+  float lightPdf(const Primitive* primitive, uint32_t part, const Vec3& from,
+                 const SurfaceInteraction& hit) const;
+
+  const Scene& scene_;
+  Strategy strategy_;
+  std::vector<Emitter> emitters_;
+  std::vector<float> cdf_;  // of the emitters' power, cdf_.back() = 1
+  std::unordered_map<const Primitive*, std::unordered_map<uint32_t, uint32_t>> emitterOf_;
+};
+
+}  // namespace kousen
