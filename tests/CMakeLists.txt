@@ -5,6 +5,7 @@ add_executable(kousen_tests
   test_triangle.cpp
   test_plane.cpp
   test_camera.cpp
+  test_thin_lens.cpp
   test_optics.cpp
   test_transform.cpp
   test_pixel_sampler.cpp

@@ -11,8 +11,8 @@ ScreenWindow ScreenWindow::fromFov(float fovDegrees, float aspect) {
 }
 
 Camera::Camera(const Vec3& eye, const Vec3& view, const Vec3& up, const ScreenWindow& screen,
-               int width, int height)
-    : eye_(eye), screen_(screen), width_(width), height_(height) {
+               int width, int height, const Lens& lens)
+    : eye_(eye), screen_(screen), width_(width), height_(height), lens_(lens) {
   z_ = -normalize(view);          // z' = −V/|V|
   x_ = normalize(cross(up, z_));  // x' = U×z'/|U×z'|
   y_ = cross(z_, x_);             // y' = z'×x'
@@ -26,10 +26,25 @@ Vec3 Camera::direction(float xi, float yi) const {
   return x_ * xs + y_ * ys - z_ * s.distance;
 }
 
-Ray Camera::pixelRay(int column, int row, Vec2 offset) const {
+Ray Camera::pixelRay(int column, int row, Vec2 offset, Vec2 lensSample) const {
   const float xi = float(column) + offset.x;
   const float yi = float(height_ - row) - offset.y;  // row 0 is the top of the screen
-  return {eye_, normalize(direction(xi, yi)), kInfinity};
+  const Vec3 d = normalize(direction(xi, yi));
+  if (lens_.apertureRadius <= 0) return {eye_, d, kInfinity};
+  // Shirley's concentric map of the square onto the disc keeps the sampler's stratification.
+  const float a = 2 * lensSample.x - 1, b = 2 * lensSample.y - 1;
+  float r = 0, phi = 0;
+  if (a != 0 || b != 0) {
+    const float quarter = std::numbers::pi_v<float> / 4;
+    if (std::abs(a) > std::abs(b))
+      r = a, phi = quarter * (b / a);
+    else
+      r = b, phi = 2 * quarter - quarter * (a / b);
+  }
+  r *= lens_.apertureRadius;
+  const Vec3 onLens = eye_ + x_ * (r * std::cos(phi)) + y_ * (r * std::sin(phi));
+  const Vec3 focus = eye_ + d * (lens_.focusDistance / dot(d, -z_));
+  return {onLens, normalize(focus - onLens), kInfinity};
 }
 
 }  // namespace kousen

@@ -42,8 +42,9 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
           // From the pixel's own count: a resumed film may be ragged.
           for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
             const Vec2 offset = pixelSample(film.samples[i], job.spp, pixelSeed);
-            Sampler sampler(mix64(pixelSeed), film.samples[i]);  // the integrator's dimensions
-            const Rgb value = integrator.li(camera.pixelRay(x, y, offset), sampler, counts);
+            Sampler sampler(mix64(pixelSeed), film.samples[i]);  // the lens, then the integrator
+            const Vec2 lens = sampler.get2D();
+            const Rgb value = integrator.li(camera.pixelRay(x, y, offset, lens), sampler, counts);
             // A NaN or infinite sample would spoil the pixel for good: it counts as black.
             if (isFinite(value))
               film.sum[i] += value;

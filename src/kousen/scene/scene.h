@@ -19,6 +19,7 @@ struct CameraSpec {
   Vec3 eye{0, 0, 0}, view{0, 0, -1}, up{0, 1, 0};
   std::optional<float> fovDegrees;     // vertical field of view
   std::optional<ScreenWindow> screen;  // the lecture's explicit window (wins over fov)
+  Lens lens;
 
   Camera make(int width, int height) const;
 };

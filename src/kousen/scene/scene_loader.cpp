@@ -61,7 +61,7 @@ class Loader {
 
  private:
   void readCamera(const JsonNode& n) {
-    n.allowKeys({"eye", "look_at", "view", "up", "fov", "screen"});
+    n.allowKeys({"eye", "look_at", "view", "up", "fov", "screen", "aperture", "focus_distance"});
     CameraSpec& c = scene_.camera;
     c.eye = n["eye"].vec3();
     if (n.has("look_at") == n.has("view"))
@@ -92,6 +92,12 @@ class Loader {
       if (!(w.top > w.bottom)) (*s)["top"].fail("top must be greater than bottom");
       c.screen = w;
     }
+    // Depth of field: a lens of this radius, focused (by default) on look_at.
+    if (auto a = n.find("aperture"))
+      c.lens.apertureRadius = a->numberInRange(0, JsonNode::kMaxMagnitude);
+    c.lens.focusDistance = n.has("look_at") ? length(c.view) : 1;
+    if (auto f = n.find("focus_distance"))
+      c.lens.focusDistance = f->numberInRange(0, JsonNode::kMaxMagnitude, true);
   }
 
   void readImage(const JsonNode& n) {
