@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "test_util.h"
 
@@ -156,6 +157,59 @@ TEST(Whitted, TotalInternalReflectionTurnsBack) {
   EXPECT_EQ(c, Rgb{0.0f});
   EXPECT_EQ(counts.reflection, 1u);
   EXPECT_EQ(counts.refraction, 0u);
+}
+
+// An emissive sphere is an area light: straight below a sphere of radius R and radiance L_e
+// whose centre is d above it, a plane of diffuse k_d gets k_d·∫L_e cos dω = k_d·π·L_e·(R/d)²
+// (the lecture's k_d·I·cos, with the light's I spread over its surface).
+TEST(SoftShadows, SphericalAreaLightGivesTheAnalyticIrradiance) {
+  const Scene scene = test::sceneFromJson(R"({
+    "camera": {"eye": [0, 1, 0], "view": [0, -1, 0], "up": [0, 0, 1], "fov": 0.5},
+    "image": {"width": 8, "height": 8, "spp": 256},
+    "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {"diffuse": 0.5}},
+                {"type": "sphere", "center": [0, 2, 0], "radius": 0.5,
+                 "material": {"diffuse": 0, "emission": 4}}]})");
+  double sum = 0;
+  const Image img = test::renderWhitted(scene).image;
+  for (const Rgb& p : img.pixels) sum += p.x;
+  const double expected = 0.5 * std::numbers::pi * 4 * 0.0625;
+  EXPECT_NEAR(sum / double(img.pixels.size()), expected, 0.02 * expected);
+}
+
+// A ball between a light and the floor, seen from above. A point light casts a hard shadow:
+// only pixels on its outline are partly dark. A quad light of the same place casts an umbra
+// and a penumbra several pixels wide: many more pixels lie between dark and lit.
+TEST(SoftShadows, AnAreaLightCastsAPenumbra) {
+  auto partlyShadowed = [](const std::string& light, const std::string& lights) {
+    auto render = [&](const std::string& ball) {
+      return test::renderWhitted(test::sceneFromJson(R"({
+        "camera": {"eye": [0, 2.5, 0.01], "look_at": [0, 0, 0], "fov": 80},
+        "image": {"width": 48, "height": 48, "spp": 64},
+        "lights": [)" + lights + R"(],
+        "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {"diffuse": 1}})" +
+                                                     ball + light + "]}"))
+          .image;
+    };
+    const Image shadowed = render(
+        R"(, {"type": "sphere", "center": [0, 1.2, 0], "radius": 0.5, "material": {"diffuse": 0}})");
+    const Image unshadowed = render("");
+    int partial = 0;  // darker than the floor without the ball, but not black
+    for (size_t i = 0; i < shadowed.pixels.size(); ++i) {
+      const float v = shadowed.pixels[i].x, lit = unshadowed.pixels[i].x;
+      partial += v > 0.05f * lit && v < 0.9f * lit;
+    }
+    return partial;
+  };
+  const std::string lamp = R"({"diffuse": 0, "emission": 1})";  // lit downwards
+  const int area = partlyShadowed(
+      R"(, {"type": "triangle", "vertices": [[-1, 3, -1], [1, 3, -1], [1, 3, 1]], "material": )" +
+          lamp +
+          R"(}, {"type": "triangle", "vertices": [[-1, 3, -1], [1, 3, 1], [-1, 3, 1]], "material": )" +
+          lamp + "}",
+      "");
+  const int point =
+      partlyShadowed("", R"({"type": "point", "position": [0, 3, 0], "intensity": 1})");
+  EXPECT_GT(area, 3 * point) << area << " vs " << point;
 }
 
 }  // namespace

@@ -14,8 +14,6 @@ namespace {
 constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 constexpr int kRouletteDepth = 3;
 
-float luminance(const Rgb& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
-
 float powerHeuristic(float f, float g) { return f * f / (f * f + g * g); }
 
 // Cosine-weighted direction about n (Malley: a uniform disc point lifted to the hemisphere).
@@ -43,38 +41,7 @@ float fresnelDielectric(float cosI, float r) {
 }  // namespace
 
 PathIntegrator::PathIntegrator(const Scene& scene, Strategy strategy)
-    : scene_(scene), strategy_(strategy) {
-  double total = 0;
-  for (const Primitive* p : scene.aggregate->primitives()) {
-    const uint32_t parts = p->shape->sampledParts();
-    for (uint32_t k = 0; k < parts; ++k) {
-      const Material* m = p->partMaterials ? p->partMaterials[k] : p->material;
-      if (maxComponent(m->emission) <= 0) continue;
-      const float area = p->shape->sampleArea(k, {0.5f, 0.5f}).area;
-      if (!(area > 0) || !std::isfinite(area)) continue;  // a degenerate triangle emits nothing
-      emitterOf_[p][k] = uint32_t(emitters_.size());
-      emitters_.push_back({p, k, m, area});
-      total += double(luminance(m->emission)) * area;
-      cdf_.push_back(float(total));
-    }
-  }
-  for (float& c : cdf_) c = float(c / total);
-  if (!cdf_.empty()) cdf_.back() = 1;
-}
-
-float PathIntegrator::lightPdf(const Primitive* primitive, uint32_t part, const Vec3& from,
-                               const SurfaceInteraction& hit) const {
-  const auto it = emitterOf_.find(primitive);
-  if (it == emitterOf_.end()) return 0;
-  const auto jt = it->second.find(part);
-  if (jt == it->second.end()) return 0;
-  const uint32_t e = jt->second;
-  const float choice = cdf_[e] - (e ? cdf_[e - 1] : 0);
-  const Vec3 w = hit.p - from;
-  const float dist2 = dot(w, w);
-  const float cosL = std::abs(dot(hit.ng, w)) / std::sqrt(dist2);
-  return cosL > 0 ? choice * dist2 / (cosL * emitters_[e].area) : 0;
-}
+    : scene_(scene), strategy_(strategy), emitters_(*scene.aggregate) {}
 
 Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Vec3& n, const Vec3& ng,
                                 const Rgb& kd, float diffuseChoice, Sampler& sampler,
@@ -91,26 +58,17 @@ Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Vec3& n, con
   if (emitters_.empty() || strategy_ == Strategy::kBsdfOnly) return sum;
 
   const float u = sampler.get1D();
-  const uint32_t e = uint32_t(std::min<size_t>(
-      size_t(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin()), cdf_.size() - 1));
-  const Emitter& em = emitters_[e];
-  const AreaSample a = em.primitive->shape->sampleArea(em.part, sampler.get2D());
-  Vec3 wi = a.p - si.p;
-  const float dist2 = dot(wi, wi);
-  if (!(dist2 > 0)) return sum;
-  wi = wi / std::sqrt(dist2);
-  const float cosine = dot(n, wi), cosL = std::abs(dot(a.n, wi));
-  const Rgb le = em.material->emitted(a.n, -wi);
-  if (cosine <= 0 || dot(ng, wi) <= 0 || cosL <= 0 || maxComponent(le) <= 0) return sum;
-  const float choice = cdf_[e] - (e ? cdf_[e - 1] : 0);
-  const float pdf = choice * dist2 / (cosL * em.area);
+  const auto ls = emitters_.sample(si.p, u, sampler.get2D());
+  if (!ls) return sum;
+  const float cosine = dot(n, ls->wi);
+  if (cosine <= 0 || dot(ng, ls->wi) <= 0) return sum;
   ++counts.shadow;
-  Ray shadow = spawnRayTo(si, a.p);
+  Ray shadow = spawnRayTo(si, ls->p);
   shadow.tMax = 1 - 1e-4f;  // stop short of the emitter itself
   if (scene_.aggregate->occluded(shadow)) return sum;
   const float weight =
-      strategy_ == Strategy::kMis ? powerHeuristic(pdf, diffuseChoice * cosine * kInvPi) : 1;
-  return sum + kd * kInvPi * le * (cosine * weight / pdf);
+      strategy_ == Strategy::kMis ? powerHeuristic(ls->pdf, diffuseChoice * cosine * kInvPi) : 1;
+  return sum + kd * kInvPi * ls->radiance * (cosine * weight / ls->pdf);
 }
 
 Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const {
@@ -131,9 +89,10 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
     if (const Rgb le = m.emitted(si.ng, -ray.d); maxComponent(le) > 0) {
       float weight = 1;
       if (!delta && strategy_ == Strategy::kLightOnly)
-        weight = lightPdf(hit->primitive, hit->shapeHit.index, from, si) > 0 ? 0 : 1;
+        weight = emitters_.pdf(hit->primitive, hit->shapeHit.index, from, si) > 0 ? 0 : 1;
       else if (!delta && strategy_ == Strategy::kMis)
-        weight = powerHeuristic(bsdfPdf, lightPdf(hit->primitive, hit->shapeHit.index, from, si));
+        weight =
+            powerHeuristic(bsdfPdf, emitters_.pdf(hit->primitive, hit->shapeHit.index, from, si));
       radiance += beta * le * weight;
     }
     if (depth >= scene_.settings.maxDepth) break;

@@ -1,9 +1,6 @@
 #pragma once
 
-#include <unordered_map>
-#include <vector>
-
-#include "kousen/material/material.h"
+#include "kousen/light/emitters.h"
 #include "kousen/render/integrator.h"
 #include "kousen/scene/scene.h"
 
@@ -33,26 +30,14 @@ class PathIntegrator final : public Integrator {
   size_t emitterCount() const { return emitters_.size(); }
 
  private:
-  struct Emitter {
-    const Primitive* primitive;
-    uint32_t part;
-    const Material* material;
-    float area;
-  };
   // Direct light at a diffuse vertex with albedo `kd` (BSDF kd/π) whose diffuse lobe is chosen
   // with probability `diffuseChoice`.
   Rgb directLight(const SurfaceInteraction& si, const Vec3& n, const Vec3& ng, const Rgb& kd,
                   float diffuseChoice, Sampler& sampler, RayCounts& counts) const;
-  // The solid-angle density with which light sampling would have picked `hitPoint` on the
-  // emitter `e` seen from `from` (0 for surfaces light sampling does not know).
-  float lightPdf(const Primitive* primitive, uint32_t part, const Vec3& from,
-                 const SurfaceInteraction& hit) const;
 
   const Scene& scene_;
   Strategy strategy_;
-  std::vector<Emitter> emitters_;
-  std::vector<float> cdf_;  // of the emitters' power, cdf_.back() = 1
-  std::unordered_map<const Primitive*, std::unordered_map<uint32_t, uint32_t>> emitterOf_;
+  Emitters emitters_;
 };
 
 }  // namespace kousen

@@ -12,10 +12,10 @@ namespace {
 constexpr int kMaxShadowCrossings = 64;
 }  // namespace
 
-Rgb WhittedIntegrator::li(const Ray& cameraRay, Sampler&, RayCounts& counts) const {
+Rgb WhittedIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const {
   ++counts.camera;
   Tree tree{.budget = scene_.settings.rayTreeBudget};
-  const Rgb c = trace(cameraRay, 0, Rgb{1.0f}, tree, counts);
+  const Rgb c = trace(cameraRay, 0, Rgb{1.0f}, tree, sampler, counts);
   counts.truncatedTrees += tree.truncated;
   return c;
 }
@@ -26,6 +26,7 @@ Rgb WhittedIntegrator::transmittance(Ray ray, const Vec3* lightPosition, RayCoun
     return Rgb{scene_.aggregate->occluded(ray) ? 0.0f : 1.0f};
   }
   // Walk the segment surface by surface, multiplying the filters of what it passes through.
+  const float end = ray.tMax;  // how short of the light every piece stops
   Rgb t{1.0f};
   for (int crossing = 0; crossing < kMaxShadowCrossings; ++crossing) {
     ++counts.shadow;
@@ -35,12 +36,13 @@ Rgb WhittedIntegrator::transmittance(Ray ray, const Vec3* lightPosition, RayCoun
     if (maxComponent(t) <= 0) return Rgb{0.0f};
     const SurfaceInteraction si = hit->surface(ray);
     ray = lightPosition ? spawnRayTo(si, *lightPosition) : spawnRay(si, ray.d);
+    if (lightPosition) ray.tMax = std::min(ray.tMax, end);
   }
   return Rgb{0.0f};
 }
 
 Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material& m, const Vec3& n,
-                                    const Vec3& toEye, RayCounts& counts) const {
+                                    const Vec3& toEye, Sampler& sampler, RayCounts& counts) const {
   // Ambient + Σ over lights of visibility · I · (k_d (N·L) + k_s (R·V)^n), Phong's R = reflect(−L).
   Rgb diffuse{0.0f}, specular{0.0f};
   const Vec3 ng = faceForward(si.ng, toEye);
@@ -57,13 +59,29 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
     if (rv > 0 && maxComponent(m.specular) > 0)
       specular += m.specular * incident * std::pow(rv, m.shininess);
   }
+  // An area light as a point light at a random point of it: I = L_e / pdf (solid angle), so
+  // that the average over samples is k_d ∫ L_e cos dω, the point light's k_d I cos in the limit.
+  const auto ls =
+      emitters_.empty() ? std::nullopt : emitters_.sample(si.p, sampler.get1D(), sampler.get2D());
+  if (ls) {
+    const float cosine = dot(n, ls->wi);
+    if (cosine > 0 && dot(ng, ls->wi) > 0) {
+      Ray shadowRay = spawnRayTo(si, ls->p);
+      shadowRay.tMax = 1 - 1e-4f;  // stop short of the emitter itself
+      const Rgb incident = ls->radiance / ls->pdf * transmittance(shadowRay, &ls->p, counts);
+      diffuse += m.diffuse * incident * cosine;
+      const float rv = dot(reflect(-ls->wi, n), toEye);
+      if (rv > 0 && maxComponent(m.specular) > 0)
+        specular += m.specular * incident * std::pow(rv, m.shininess);
+    }
+  }
   // See-through surfaces show their own body colour only in the part that is not see-through.
   return (Rgb{1.0f} - m.transparency) * (m.ambient * scene_.ambient + diffuse) + specular +
          m.emitted(si.ng, toEye);
 }
 
 Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree,
-                             RayCounts& counts) const {
+                             Sampler& sampler, RayCounts& counts) const {
   const auto hit = scene_.aggregate->intersect(ray);
   if (!hit) return scene_.background;
   const SurfaceInteraction si = hit->surface(ray);
@@ -72,7 +90,7 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
   const Vec3 toEye = -d;
   const Vec3 n = faceForward(si.ns, toEye);  // shade the side the ray sees
 
-  Rgb colour = localShading(si, m, n, toEye, counts);
+  Rgb colour = localShading(si, m, n, toEye, sampler, counts);
   if (depth >= scene_.settings.maxDepth) return colour;
 
   const float cutoff = scene_.settings.minWeight;
@@ -85,7 +103,7 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
     }
     --tree.budget;
     ++counter;
-    colour += k * trace(spawnRay(si, dir), depth + 1, w, tree, counts);
+    colour += k * trace(spawnRay(si, dir), depth + 1, w, tree, sampler, counts);
   };
   branch(m.reflect, reflect(d, n), counts.reflection);
   branch(m.transparency, d, counts.transparency);  // the view ray's extension, unbent

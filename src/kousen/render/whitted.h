@@ -1,5 +1,6 @@
 #pragma once
 
+#include "kousen/light/emitters.h"
 #include "kousen/render/integrator.h"
 #include "kousen/scene/scene.h"
 
@@ -11,10 +12,12 @@ struct SurfaceInteraction;
 // then mirror reflection, see-through transparency and refraction, each a branch of the ray
 // tree. A branch is cut at max depth or when its weight (the product of the coefficients on
 // the way to it) drops below the scene's min_weight. Formulas: docs/scene-format.md.
+// Emissive surfaces are area lights: each shading point sends its shadow ray to one point of
+// one of them, drawn anew for every sample, so that soft shadows appear as the samples per
+// pixel add up (Cook's distributed ray tracing). Without them it draws nothing at random.
 class WhittedIntegrator final : public Integrator {
  public:
-  explicit WhittedIntegrator(const Scene& scene) : scene_(scene) {}
-  // Deterministic: the lecture computes the whole ray tree, and draws nothing at random.
+  explicit WhittedIntegrator(const Scene& scene) : scene_(scene), emitters_(*scene.aggregate) {}
   Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const override;
 
   // What fraction of a light's intensity reaches `si` along `shadowRay` (1 unblocked, 0 by an
@@ -26,11 +29,13 @@ class WhittedIntegrator final : public Integrator {
     int budget;
     bool truncated = false;
   };
-  Rgb trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree, RayCounts& counts) const;
+  Rgb trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree, Sampler& sampler,
+            RayCounts& counts) const;
   Rgb localShading(const SurfaceInteraction& si, const Material& m, const Vec3& n,
-                   const Vec3& toEye, RayCounts& counts) const;
+                   const Vec3& toEye, Sampler& sampler, RayCounts& counts) const;
 
   const Scene& scene_;
+  Emitters emitters_;
 };
 
 }  // namespace kousen

@@ -1,0 +1,51 @@
+#pragma once
+
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "kousen/accel/aggregate.h"
+#include "kousen/material/material.h"
+
+namespace kousen {
+
+// The scene's emissive surfaces, for light sampling: each emissive part of each primitive (a
+// mesh's triangles one by one) is an emitter, chosen in proportion to its area × the luminance
+// of its emission. Both integrators draw from it: the path tracer for next-event estimation,
+// the Whitted integrator for soft shadows.
+class Emitters {
+ public:
+  explicit Emitters(const Aggregate& aggregate);
+
+  size_t size() const { return emitters_.size(); }
+  bool empty() const { return emitters_.empty(); }
+
+  struct Sample {
+    Vec3 p;        // the point on the emitter
+    Vec3 wi;       // unit direction from the receiver to it
+    float dist2;   // squared distance
+    Rgb radiance;  // emitted towards the receiver
+    float pdf;     // solid-angle density at the receiver of having drawn it
+  };
+  // One point of one emitter seen from `from`; nothing when it faces away or is degenerate.
+  std::optional<Sample> sample(const Vec3& from, float uChoice, const Vec2& uArea) const;
+  // The solid-angle density with which sample() would draw the point `hit` of part `part` of
+  // `primitive` from `from` (0 for surfaces that are not emitters).
+  float pdf(const Primitive* primitive, uint32_t part, const Vec3& from,
+            const SurfaceInteraction& hit) const;
+
+ private:
+  struct Emitter {
+    const Primitive* primitive;
+    uint32_t part;
+    const Material* material;
+    float area;
+  };
+  float choice(uint32_t e) const { return cdf_[e] - (e ? cdf_[e - 1] : 0); }
+
+  std::vector<Emitter> emitters_;
+  std::vector<float> cdf_;  // of the emitters' power, cdf_.back() = 1
+  std::unordered_map<const Primitive*, std::unordered_map<uint32_t, uint32_t>> index_;
+};
+
+}  // namespace kousen
