@@ -8,6 +8,8 @@
 #include <numbers>
 
 #include "kousen/camera/camera.h"
+#include "kousen/render/sampler.h"
+#include "kousen/render/sampling.h"
 #include "test_util.h"
 
 namespace kousen {
@@ -70,6 +72,47 @@ TEST(ThinLens, OutOfFocusPointSpreadsOverTheCircleOfConfusion) {
   // The lens moves the ball's light around but neither adds nor loses any.
   EXPECT_NEAR(total(blurred) / total(pinhole), 1, 0.05);
   EXPECT_NEAR(total(sharp) / total(pinhole), 1, 0.05);
+}
+
+// The Phong lobe cosⁿ α, normalized, has E[cos α] = (n + 1)/(n + 2).
+TEST(GlossyLobe, SamplesFollowTheCosinePowerDistribution) {
+  const Vec3 axis = normalize(Vec3{0.3f, -0.5f, 0.8f});
+  for (float n : {1.0f, 10.0f, 100.0f}) {
+    double sum = 0;
+    const int count = 16384;
+    for (int i = 0; i < count; ++i) {
+      Sampler s(7, uint32_t(i));
+      const Vec3 w = cosinePowerLobe(axis, n, s.get2D());
+      ASSERT_NEAR(length(w), 1, 1e-5f);
+      sum += dot(w, axis);
+    }
+    EXPECT_NEAR(sum / count, (n + 1) / (n + 2), 2e-3) << "n = " << n;
+  }
+  EXPECT_NEAR(roughnessToExponent(1), 0, 1e-6f);  // roughness 1: the cosine lobe
+}
+
+// A small luminous ball seen only in a mirror floor (it is outside the view): a rough mirror
+// spreads its reflection over more pixels, keeping (about) the same total light.
+TEST(GlossyReflection, RoughMirrorBlursTheReflectionAndKeepsItsLight) {
+  auto reflection = [](float roughness) {
+    return test::renderWhitted(test::sceneFromJson(fmt::format(R"({{
+      "camera": {{"eye": [0, 1, 3], "look_at": [0, 0, 0], "fov": 30}},
+      "image": {{"width": 48, "height": 48, "spp": 64}},
+      "objects": [{{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0],
+                    "material": {{"diffuse": 0, "reflect": 1, "roughness": {0}}}}},
+                  {{"type": "sphere", "center": [0, 1, -3], "radius": 0.15,
+                    "material": {{"diffuse": 0, "emission": 1}}}}]}})",
+                                                               roughness)))
+        .image;
+  };
+  auto lit = [](const Image& img) {
+    int n = 0;
+    for (const Rgb& p : img.pixels) n += p.x > 0.01f;
+    return n;
+  };
+  const Image sharp = reflection(0), rough = reflection(0.15f);
+  EXPECT_GT(lit(rough), 3 * lit(sharp)) << lit(rough) << " vs " << lit(sharp);
+  EXPECT_NEAR(total(rough) / total(sharp), 1, 0.1);
 }
 
 }  // namespace

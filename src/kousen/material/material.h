@@ -17,6 +17,7 @@ struct Material {
   Rgb transmit{0.0f};      // k_t, refraction (bent by ior)
   Rgb transparency{0.0f};  // τ, see-through without bending (the lecture's "extension of the ray")
   float ior = 1;           // refractive index of the inside; the outside is vacuum (1)
+  float roughness = 0;     // 0: perfect mirror and clear refraction; up to 1: glossy, blurry
   Rgb emission{0.0f};      // radiance emitted in every direction of its sides: an area light
   // Which side emits: the front is where the geometric normal points (outside a sphere, the
   // side a triangle's vertices run counter-clockwise on).

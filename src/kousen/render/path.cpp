@@ -6,6 +6,7 @@
 
 #include "kousen/geometry/spawn.h"
 #include "kousen/render/optics.h"
+#include "kousen/render/sampling.h"
 
 namespace kousen {
 
@@ -15,17 +16,6 @@ constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 constexpr int kRouletteDepth = 3;
 
 float powerHeuristic(float f, float g) { return f * f / (f * f + g * g); }
-
-// Cosine-weighted direction about n (Malley: a uniform disc point lifted to the hemisphere).
-Vec3 cosineHemisphere(const Vec3& n, const Vec2& u) {
-  const float r = std::sqrt(u.x), phi = 2 * std::numbers::pi_v<float> * u.y;
-  const float x = r * std::cos(phi), y = r * std::sin(phi), z = std::sqrt(std::max(0.0f, 1 - u.x));
-  // An orthonormal basis about n (Duff et al. 2017).
-  const float sign = std::copysign(1.0f, n.z), a = -1 / (sign + n.z), b = n.x * n.y * a;
-  const Vec3 t{1 + sign * n.x * n.x * a, sign * b, -sign * n.x};
-  const Vec3 s{b, sign + n.y * n.y * a, -n.y};
-  return normalize(t * x + s * y + n * z);
-}
 
 // Fresnel reflectance of unpolarized light at a smooth dielectric boundary; `r` = n1/n2 and
 // cosI the cosine on the incoming side. 1 under total internal reflection.
@@ -107,6 +97,13 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
     if (wd > 0) radiance += beta * directLight(si, n, ng, kd, wd / total, sampler, counts);
 
     const float u = sampler.get1D() * total;
+    // Rough mirrors and dielectrics scatter into a Phong lobe about the ideal direction, as a
+    // normalized lobe (throughput k unchanged); a direction past the surface keeps the ideal.
+    auto glossy = [&](const Vec3& ideal, bool below) {
+      if (m.roughness <= 0) return ideal;
+      const Vec3 w = cosinePowerLobe(ideal, roughnessToExponent(m.roughness), sampler.get2D());
+      return (dot(w, ng) < 0) == below ? w : ideal;
+    };
     Vec3 wi;
     if (u < wd) {
       wi = cosineHemisphere(n, sampler.get2D());
@@ -116,7 +113,7 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
       delta = false;
       ++counts.reflection;
     } else if (u < wd + wr) {
-      wi = reflect(d, n);
+      wi = glossy(reflect(d, n), false);
       beta *= m.reflect * (total / wr);
       delta = true;
       ++counts.reflection;
@@ -127,10 +124,10 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
       const auto refracted = refract(d, n, r);
       const float fr = refracted ? fresnelDielectric(-dot(d, n), r) : 1;
       if (sampler.get1D() < fr) {
-        wi = reflect(d, n);
+        wi = glossy(reflect(d, n), false);
         ++counts.reflection;
       } else {
-        wi = normalize(*refracted);
+        wi = glossy(normalize(*refracted), true);
         ++counts.refraction;
       }
       beta *= m.transmit * (total / wt);

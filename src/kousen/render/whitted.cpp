@@ -4,6 +4,7 @@
 
 #include "kousen/geometry/spawn.h"
 #include "kousen/render/optics.h"
+#include "kousen/render/sampling.h"
 
 namespace kousen {
 
@@ -105,16 +106,26 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
     ++counter;
     colour += k * trace(spawnRay(si, dir), depth + 1, w, tree, sampler, counts);
   };
-  branch(m.reflect, reflect(d, n), counts.reflection);
+  // With roughness, each sample follows one direction of a Phong lobe about the ideal one
+  // (Cook's glossy reflection and blurry refraction); a direction that would cross to the
+  // wrong side of the surface keeps the ideal one.
+  const Vec3 ng = faceForward(si.ng, toEye);
+  auto blur = [&](const Vec3& ideal, bool below) {
+    if (m.roughness <= 0) return ideal;
+    const Vec3 w = cosinePowerLobe(ideal, roughnessToExponent(m.roughness), sampler.get2D());
+    return (dot(w, ng) < 0) == below ? w : ideal;
+  };
+  if (maxComponent(m.reflect) > 0) branch(m.reflect, blur(reflect(d, n), false), counts.reflection);
   branch(m.transparency, d, counts.transparency);  // the view ray's extension, unbent
   if (maxComponent(m.transmit) > 0) {
     // Which medium the ray is in follows from the geometric normal's side.
     const bool entering = dot(d, si.ng) < 0;
     const float r = entering ? 1 / m.ior : m.ior;
     if (auto d2 = refract(d, n, r))
-      branch(m.transmit, normalize(*d2), counts.refraction);
+      branch(m.transmit, blur(normalize(*d2), true), counts.refraction);
     else
-      branch(m.transmit, reflect(d, n), counts.reflection);  // total internal reflection
+      branch(m.transmit, blur(reflect(d, n), false),
+             counts.reflection);  // total internal reflection
   }
   return colour;
 }

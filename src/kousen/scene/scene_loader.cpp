@@ -154,7 +154,7 @@ class Loader {
 
   std::unique_ptr<Material> readMaterial(const JsonNode& n) {
     n.allowKeys({"type", "ambient", "diffuse", "specular", "shininess", "reflect", "transmit",
-                 "transparency", "ior", "emission", "emission_sides"});
+                 "transparency", "ior", "roughness", "emission", "emission_sides"});
     if (auto t = n.find("type"); t && t->string() != "phong")
       t->fail(fmt::format("unknown material type '{}'; available: phong", t->string()));
     auto m = std::make_unique<Material>();
@@ -168,6 +168,7 @@ class Loader {
     if (auto v = n.find("transmit")) m->transmit = v->colour(1);
     if (auto v = n.find("transparency")) m->transparency = v->colour(1);
     if (auto v = n.find("ior")) m->ior = v->numberInRange(0, 1e6f, true);
+    if (auto v = n.find("roughness")) m->roughness = v->numberInRange(0, 1);
     if (auto v = n.find("emission")) m->emission = v->colour();
     if (auto v = n.find("emission_sides")) {
       const std::string sides = v->string();

@@ -1,0 +1,37 @@
+#pragma once
+// Directions drawn from simple lobes about an axis, for the integrators.
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "kousen/math/vec.h"
+
+namespace kousen {
+
+// The direction with polar angle θ (cos θ given) and azimuth φ about the unit axis `a`, in an
+// orthonormal basis built without branches on a's direction (Duff et al. 2017).
+inline Vec3 aboutAxis(const Vec3& a, float cosTheta, float phi) {
+  const float sinTheta = std::sqrt(std::max(0.0f, 1 - cosTheta * cosTheta));
+  const float sign = std::copysign(1.0f, a.z), p = -1 / (sign + a.z), q = a.x * a.y * p;
+  const Vec3 t{1 + sign * a.x * a.x * p, sign * q, -sign * a.x};
+  const Vec3 s{q, sign + a.y * a.y * p, -a.y};
+  return normalize(t * (sinTheta * std::cos(phi)) + s * (sinTheta * std::sin(phi)) + a * cosTheta);
+}
+
+// Cosine-weighted over the hemisphere about n: pdf cos θ / π.
+inline Vec3 cosineHemisphere(const Vec3& n, const Vec2& u) {
+  return aboutAxis(n, std::sqrt(std::max(0.0f, 1 - u.x)), 2 * std::numbers::pi_v<float> * u.y);
+}
+
+// The Phong lobe cosⁿ α about `axis` (normalized: pdf (n + 1)/(2π)·cosⁿ α): glossy reflection
+// and blurry refraction. Roughness r ∈ (0, 1] gives n = 2/r² − 2 (r → 0 is the mirror).
+inline Vec3 cosinePowerLobe(const Vec3& axis, float exponent, const Vec2& u) {
+  return aboutAxis(axis, std::pow(u.x, 1 / (exponent + 1)), 2 * std::numbers::pi_v<float> * u.y);
+}
+
+inline float roughnessToExponent(float roughness) {
+  return 2 / std::max(roughness * roughness, 1e-6f) - 2;
+}
+
+}  // namespace kousen
