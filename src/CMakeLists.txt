@@ -30,6 +30,7 @@ add_library(kousen_core
   kousen/render/aov.cpp
   kousen/render/pixel_sampler.cpp
   kousen/render/sampler.cpp
+  kousen/render/filter.cpp
   kousen/render/renderer.cpp
   kousen/render/film.cpp
   kousen/render/checkpoint.cpp

@@ -10,6 +10,7 @@ add_executable(kousen_tests
   test_transform.cpp
   test_pixel_sampler.cpp
   test_sampler.cpp
+  test_filter.cpp
   test_whitted.cpp
   test_path.cpp
   test_render.cpp

@@ -16,11 +16,7 @@ namespace {
 using Strategy = PathIntegrator::Strategy;
 
 RenderResult renderPath(const Scene& scene, Strategy strategy = Strategy::kMis, int threads = 1) {
-  const RenderSettings& s = scene.settings;
-  PathIntegrator integrator(scene, strategy);
-  return render(
-      scene.camera.make(s.width, s.height), integrator,
-      {.width = s.width, .height = s.height, .spp = s.spp, .seed = s.seed, .threads = threads});
+  return test::renderWith(scene, PathIntegrator(scene, strategy), threads);
 }
 
 Rgb mean(const Image& image) {

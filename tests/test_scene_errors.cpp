@@ -246,6 +246,15 @@ TEST(SceneErrors, BadInstances) {
               "objects[0].transform[0].scale", "must not be zero");
 }
 
+TEST(SceneErrors, BadFilters) {
+  expectError(scene(kCamera, kSphere, R"(, "image": {"filter": "lanczos"})"), "image.filter",
+              "unknown filter 'lanczos'; available: box, tent, gaussian, mitchell");
+  expectError(scene(kCamera, kSphere, R"(, "image": {"filter": {"type": "tent", "radius": 20}})"),
+              "image.filter.radius", "must be ≤ 8");
+  expectError(scene(kCamera, kSphere, R"(, "image": {"filter": {"radius": 1}})"), "image.filter",
+              "missing required key 'type'");
+}
+
 TEST(SceneErrors, OutOfRangeSettings) {
   expectError(scene(kCamera, kSphere, R"(, "image": {"spp": 0})"), "image.spp", "between 1 and");
   expectError(scene(kCamera, kSphere, R"(, "image": {"width": 0})"), "image.width",

@@ -23,13 +23,20 @@ inline Scene sceneFromJson(const std::string& json) {
   return loadSceneFromText(json, "test.json", KOUSEN_SOURCE_DIR, nullptr);
 }
 
-// Renders the scene with its own settings through the Whitted integrator.
-inline RenderResult renderWhitted(const Scene& scene, int threads = 1) {
+// Renders the scene with its own settings through `integrator`.
+inline RenderResult renderWith(const Scene& scene, const Integrator& integrator, int threads = 1) {
   const RenderSettings& s = scene.settings;
-  WhittedIntegrator integrator(scene);
-  return render(
-      scene.camera.make(s.width, s.height), integrator,
-      {.width = s.width, .height = s.height, .spp = s.spp, .seed = s.seed, .threads = threads});
+  return render(scene.camera.make(s.width, s.height), integrator,
+                {.width = s.width,
+                 .height = s.height,
+                 .spp = s.spp,
+                 .seed = s.seed,
+                 .threads = threads,
+                 .filter = s.filter});
+}
+
+inline RenderResult renderWhitted(const Scene& scene, int threads = 1) {
+  return renderWith(scene, WhittedIntegrator(scene), threads);
 }
 
 }  // namespace kousen::test

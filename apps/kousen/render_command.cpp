@@ -129,6 +129,7 @@ int runRender(const RenderOptions& o) {
                   .spp = s.spp,
                   .seed = s.seed,
                   .threads = workerCount(o.threads),
+                  .filter = s.filter,
                   .cancel = &interrupts.requested()};
     const Camera camera = scene.camera.make(s.width, s.height);
     std::unique_ptr<Integrator> integrator;

@@ -41,10 +41,13 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
           const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
           // From the pixel's own count: a resumed film may be ragged.
           for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
-            const Vec2 offset = pixelSample(film.samples[i], job.spp, pixelSeed);
+            const PixelFilter::Sample f =
+                job.filter.sample(pixelSample(film.samples[i], job.spp, pixelSeed));
+            const Vec2 offset{f.offset.x + 0.5f, f.offset.y + 0.5f};
             Sampler sampler(mix64(pixelSeed), film.samples[i]);  // the lens, then the integrator
             const Vec2 lens = sampler.get2D();
-            const Rgb value = integrator.li(camera.pixelRay(x, y, offset, lens), sampler, counts);
+            const Rgb value =
+                integrator.li(camera.pixelRay(x, y, offset, lens), sampler, counts) * f.weight;
             // A NaN or infinite sample would spoil the pixel for good: it counts as black.
             if (isFinite(value))
               film.sum[i] += value;

@@ -7,6 +7,7 @@
 #include "kousen/camera/camera.h"
 #include "kousen/image/image.h"
 #include "kousen/render/film.h"
+#include "kousen/render/filter.h"
 #include "kousen/render/integrator.h"
 
 namespace kousen {
@@ -15,6 +16,7 @@ struct RenderJob {
   int width, height, spp;
   uint64_t seed = 0;
   int threads = 0;  // 0: all hardware threads
+  PixelFilter filter = {};
   // Set (from a signal handler, say) to stop: tiles under way finish their sample, no new ones
   // start. The film then holds every finished sample.
   const std::atomic<bool>* cancel = nullptr;

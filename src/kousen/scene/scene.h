@@ -9,6 +9,7 @@
 
 #include "kousen/accel/aggregate.h"
 #include "kousen/camera/camera.h"
+#include "kousen/render/filter.h"
 #include "kousen/light/light.h"
 #include "kousen/material/material.h"
 
@@ -34,6 +35,7 @@ struct RenderSettings {
   IntegratorKind integrator = IntegratorKind::kWhitted;
   AcceleratorKind accelerator = AcceleratorKind::kBvh;
   uint64_t seed = 0;
+  PixelFilter filter;
   // Secondary rays one Whitted camera ray may spawn: weights of 1 (perfect glass that also
   // mirrors) never fall below min_weight, and such a tree doubles at every level; this keeps a
   // deep max_depth from hanging the render. Reaching it is counted and reported.

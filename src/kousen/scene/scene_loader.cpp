@@ -101,11 +101,30 @@ class Loader {
   }
 
   void readImage(const JsonNode& n) {
-    n.allowKeys({"width", "height", "spp"});
+    n.allowKeys({"width", "height", "spp", "filter"});
     RenderSettings& s = scene_.settings;
     if (auto v = n.find("width")) s.width = limited(*v, 1, limits_.resolution, "resolution");
     if (auto v = n.find("height")) s.height = limited(*v, 1, limits_.resolution, "resolution");
     if (auto v = n.find("spp")) s.spp = limited(*v, 1, limits_.spp, "spp");
+    if (auto v = n.find("filter")) s.filter = readFilter(*v);
+  }
+
+  // "tent", or {"type": "gaussian", "radius": 2}; radii default to each filter's usual one.
+  static PixelFilter readFilter(const JsonNode& n) {
+    const bool named = n.json().is_string();
+    if (!named) n.allowKeys({"type", "radius"});
+    const JsonNode typeNode = named ? n : n["type"];
+    const std::string type = typeNode.string();
+    using K = PixelFilter::Kind;
+    const std::pair<K, float> kinds[] = {
+        {K::kBox, 0.5f}, {K::kTent, 1}, {K::kGaussian, 1.5f}, {K::kMitchell, 2}};
+    for (const auto& [kind, radius] : kinds)
+      if (type == PixelFilter::name(kind)) {
+        const auto r = named ? std::nullopt : n.find("radius");
+        return PixelFilter(kind, r ? r->numberInRange(0.5f, 8) : radius);
+      }
+    typeNode.fail(
+        fmt::format("unknown filter '{}'; available: box, tent, gaussian, mitchell", type));
   }
 
   // An integer from `lo` up to a limit the user may raise: past it, the message says how.

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "kousen/math/vec.h"
+
+namespace kousen {
+
+// A pixel reconstruction filter, applied by importance sampling it: each sample's offset from
+// the pixel centre is drawn with density ∝ |f| (so samples reach into the neighbours' area)
+// and its value is weighted by sign(f)·∫|f|/∫f, which is 1 for filters that are never
+// negative. The pixel, the mean of its weighted samples, estimates ∫f·L / ∫f. Separable:
+// f(x, y) = f₁(x)·f₁(y) on [−radius, radius]².
+class PixelFilter {
+ public:
+  enum class Kind { kBox, kTent, kGaussian, kMitchell };
+  PixelFilter() : PixelFilter(Kind::kBox, 0.5f) {}
+  PixelFilter(Kind kind, float radius);
+
+  // Offset from the pixel centre and weight for the stratified point u ∈ [0,1)².
+  struct Sample {
+    Vec2 offset;
+    float weight;
+  };
+  Sample sample(const Vec2& u) const;
+  float evaluate1D(float x) const;  // f₁
+  Kind kind() const { return kind_; }
+  float radius() const { return radius_; }
+  // The box of radius ½ is the plain pixel average: offsets are u − ½ exactly.
+  bool isPixelBox() const { return kind_ == Kind::kBox && radius_ == 0.5f; }
+
+  static const char* name(Kind kind);
+
+ private:
+  float sample1D(float u, float* sign) const;
+
+  Kind kind_;
+  float radius_;
+  float weightScale_ = 1;   // ∫|f₁| / ∫f₁
+  std::vector<float> cdf_;  // of |f₁| over equal bins of [−radius, radius]
+};
+
+}  // namespace kousen
