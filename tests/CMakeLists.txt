@@ -6,6 +6,7 @@ add_executable(kousen_tests
   test_plane.cpp
   test_camera.cpp
   test_thin_lens.cpp
+  test_motion_blur.cpp
   test_optics.cpp
   test_transform.cpp
   test_pixel_sampler.cpp

@@ -32,7 +32,8 @@ inline RenderResult renderWith(const Scene& scene, const Integrator& integrator,
                  .spp = s.spp,
                  .seed = s.seed,
                  .threads = threads,
-                 .filter = s.filter});
+                 .filter = s.filter,
+                 .motionBlur = scene.hasMotion});
 }
 
 inline RenderResult renderWhitted(const Scene& scene, int threads = 1) {

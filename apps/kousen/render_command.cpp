@@ -111,7 +111,8 @@ int runRender(const RenderOptions& o) {
     if (o.maxDepth) sceneLimits.depth = any;
     Scene scene;  // its BVHs are built with the render's workers
     withWorkers(o.threads, [&] { scene = loadScene(o.scene, &warnings, sceneLimits); });
-    for (const auto& w : warnings) std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
+    for (const auto& w : warnings)
+      std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
     RenderSettings& s = scene.settings;
     if (o.spp) s.spp = *o.spp;
     if (o.width) s.width = *o.width;
@@ -130,6 +131,7 @@ int runRender(const RenderOptions& o) {
                   .seed = s.seed,
                   .threads = workerCount(o.threads),
                   .filter = s.filter,
+                  .motionBlur = scene.hasMotion,
                   .cancel = &interrupts.requested()};
     const Camera camera = scene.camera.make(s.width, s.height);
     std::unique_ptr<Integrator> integrator;

@@ -20,7 +20,9 @@ struct Hit {
   const Primitive* primitive = nullptr;
 
   SurfaceInteraction surface(const Ray& ray) const {
-    return primitive->shape->surface(ray, shapeHit);
+    SurfaceInteraction si = primitive->shape->surface(ray, shapeHit);
+    si.time = ray.time;
+    return si;
   }
   const Material* material() const {
     return primitive->partMaterials ? primitive->partMaterials[shapeHit.index]

@@ -21,7 +21,9 @@ class Instance final : public Shape {
   Bounds3 bounds() const override { return bounds_; }
 
  private:
-  Ray toLocal(const Ray& r) const { return {toLocal_.point(r.o), toLocal_.vector(r.d), r.tMax}; }
+  Ray toLocal(const Ray& r) const {
+    return {toLocal_.point(r.o), toLocal_.vector(r.d), r.tMax, r.time};
+  }
 
   const Shape& shape_;
   Transform toWorld_, toLocal_;

@@ -13,6 +13,7 @@ inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
 struct Ray {
   Vec3 o, d;
   float tMax = kInfinity;
+  float time = 0;  // within the shutter interval: where moving objects are (motion blur)
 
   Vec3 at(float t) const { return o + d * t; }
 };

@@ -26,6 +26,7 @@ struct SurfaceInteraction {
   Vec3 ng;      // unit geometric normal, outward for closed shapes
   Vec3 ns;      // unit shading normal, in ng's hemisphere
   Vec2 uv;
+  float time = 0;  // of the ray that found it: rays spawned here see the scene at that moment
 };
 
 // A point on a surface drawn uniformly by area (for light sampling): its unit geometric normal,

@@ -25,13 +25,13 @@ inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& pError, const Vec3& n, co
 }
 
 inline Ray spawnRay(const SurfaceInteraction& si, const Vec3& d) {
-  return {offsetRayOrigin(si.p, si.pError, si.ng, d), d, kInfinity};
+  return {offsetRayOrigin(si.p, si.pError, si.ng, d), d, kInfinity, si.time};
 }
 
 // A segment towards `target` (a point light), stopping just short of it.
 inline Ray spawnRayTo(const SurfaceInteraction& si, const Vec3& target) {
   const Vec3 o = offsetRayOrigin(si.p, si.pError, si.ng, target - si.p);
-  return {o, target - o, 1 - gamma(4)};
+  return {o, target - o, 1 - gamma(4), si.time};
 }
 
 }  // namespace kousen

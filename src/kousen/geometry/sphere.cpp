@@ -13,7 +13,8 @@ std::optional<ShapeHit> Sphere::intersect(const Ray& ray) const {
   // and discriminant B² − AC. Two rewrites keep it exact in float where the textbook form
   // cancels catastrophically: B² − AC = A·(r² − |f − (B/A)·D|²) (the squared distance from the
   // centre to the line, Hearn & Baker), and the roots as q/A and C/q with q = −B − sign(B)·√disc.
-  const Vec3 f = ray.o - center_;
+  const Vec3 center = centerAt(ray.time);
+  const Vec3 f = ray.o - center;
   const float A = dot(ray.d, ray.d);
   const float B = dot(ray.d, f);
   const float lenF = length(f);
@@ -28,7 +29,7 @@ std::optional<ShapeHit> Sphere::intersect(const Ray& ray) const {
 
   // A root within rounding error of zero is the surface the ray starts from: C's error grows
   // with the coordinates' magnitude, and t inherits it divided by |q|.
-  const float scale = lenF + maxComponent(abs(ray.o)) + maxComponent(abs(center_));
+  const float scale = lenF + maxComponent(abs(ray.o)) + maxComponent(abs(center));
   const float tError = gamma(8) * (lenF + radius_) * scale / std::abs(q);
   const float t = t0 > tError ? t0 : t1;  // from inside, the near root is behind: take the far
   if (!(t > tError) || !(t < ray.tMax)) return std::nullopt;
@@ -36,11 +37,12 @@ std::optional<ShapeHit> Sphere::intersect(const Ray& ray) const {
 }
 
 SurfaceInteraction Sphere::surface(const Ray& ray, const ShapeHit& hit) const {
-  Vec3 local = ray.at(hit.t) - center_;
+  const Vec3 center = centerAt(ray.time);
+  Vec3 local = ray.at(hit.t) - center;
   local *= radius_ / length(local);  // re-project onto the surface: error is then a few ulps
   SurfaceInteraction si;
-  si.p = center_ + local;
-  si.pError = gamma(5) * abs(local) + gamma(2) * (abs(center_) + abs(local));
+  si.p = center + local;
+  si.pError = gamma(5) * abs(local) + gamma(2) * (abs(center) + abs(local));
   si.ng = si.ns = local / radius_;  // the lecture's N = P − Pc, normalized
   // Spherical coordinates as texture coordinates: u around the y axis, v from the south pole.
   const float phi = std::atan2(local.z, local.x);
@@ -49,7 +51,10 @@ SurfaceInteraction Sphere::surface(const Ray& ray, const ShapeHit& hit) const {
   return si;
 }
 
-Bounds3 Sphere::bounds() const { return {center_ - Vec3{radius_}, center_ + Vec3{radius_}}; }
+Bounds3 Sphere::bounds() const {  // swept over the shutter
+  const Vec3 end = center_ + motion_;
+  return {min(center_, end) - Vec3{radius_}, max(center_, end) + Vec3{radius_}};
+}
 
 AreaSample Sphere::sampleArea(uint32_t, const Vec2& u) const {
   // Archimedes: z uniform in [−1, 1] and φ uniform is uniform on the sphere.

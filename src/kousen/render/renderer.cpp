@@ -46,8 +46,9 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
             const Vec2 offset{f.offset.x + 0.5f, f.offset.y + 0.5f};
             Sampler sampler(mix64(pixelSeed), film.samples[i]);  // the lens, then the integrator
             const Vec2 lens = sampler.get2D();
-            const Rgb value =
-                integrator.li(camera.pixelRay(x, y, offset, lens), sampler, counts) * f.weight;
+            Ray ray = camera.pixelRay(x, y, offset, lens);
+            if (job.motionBlur) ray.time = sampler.get1D();
+            const Rgb value = integrator.li(ray, sampler, counts) * f.weight;
             // A NaN or infinite sample would spoil the pixel for good: it counts as black.
             if (isFinite(value))
               film.sum[i] += value;

@@ -17,6 +17,7 @@ struct RenderJob {
   uint64_t seed = 0;
   int threads = 0;  // 0: all hardware threads
   PixelFilter filter = {};
+  bool motionBlur = false;  // give each camera ray a random time in the shutter, [0, 1)
   // Set (from a signal handler, say) to stop: tiles under way finish their sample, no new ones
   // start. The film then holds every finished sample.
   const std::atomic<bool>* cancel = nullptr;

@@ -56,6 +56,8 @@ struct Scene {
   uint64_t geometryBytesEstimate = 0;
   // Whether some material lets shadow rays through (they then need the closest-hit walk).
   bool hasShadowFilters = false;
+  // Whether something moves during the shutter (rays then get random times: motion blur).
+  bool hasMotion = false;
 };
 
 }  // namespace kousen

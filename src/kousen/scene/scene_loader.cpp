@@ -283,10 +283,12 @@ class Loader {
   void readObject(const JsonNode& n) {
     const std::string type = n["type"].string();
     if (type == "sphere") {
-      n.allowKeys({"type", "center", "radius", "material"});
+      n.allowKeys({"type", "center", "center_end", "radius", "material"});
       const Vec3 c = n["center"].vec3();
       const float r = n["radius"].numberInRange(0, JsonNode::kMaxMagnitude, true);
-      add(std::make_unique<Sphere>(c, r), materialRef(n["material"]));
+      const Vec3 end = n.has("center_end") ? n["center_end"].vec3() : c;
+      scene_.hasMotion |= end != c;
+      add(std::make_unique<Sphere>(c, r, end), materialRef(n["material"]));
     } else if (type == "plane") {
       n.allowKeys({"type", "point", "normal", "material"});
       add(std::make_unique<Plane>(n["point"].vec3(), n["normal"].nonZeroVec3()),
