@@ -288,5 +288,28 @@ TEST(Signals, TermStopsLikeIntAndASecondInterruptQuitsAtOnce) {
       130);
 }
 
+// --time renders passes until the time is used; --preview-every rewrites the output meanwhile.
+TEST(Progressive, TimeBudgetAndPreviews) {
+  const fs::path out = temp("kousen-progressive.pfm"), mid = temp("kousen-progressive-mid.pfm"),
+                 stats = temp("kousen-progressive.json");
+  fs::remove(out);
+  fs::remove(mid);
+  const std::string script =
+      "( " + std::string(KOUSEN_BINARY) + " render " + KOUSEN_SOURCE_DIR +
+      "/scenes/cornell-box-path.json --width 32 --height 32 --time 1.5 --preview-every 0.2 -q -o " +
+      out.string() + " --stats " + stats.string() + " & pid=$!; sleep 0.9; cp " + out.string() +
+      " " + mid.string() + "; wait $pid )";
+  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  ASSERT_TRUE(fs::exists(mid)) << "no preview was written during the render";
+  const Image preview = readImage(mid), final = readImage(out);
+  EXPECT_EQ(preview.width, 32);
+  EXPECT_FALSE(preview.pixels == final.pixels) << "the final image has more samples";
+  const auto j = nlohmann::json::parse(std::ifstream(stats));
+  EXPECT_GE(j["wall_s"].get<double>(), 1.5);
+  EXPECT_LT(j["wall_s"].get<double>(), 5.0);
+  EXPECT_GT(j["mean_spp"].get<double>(), 1.0);
+  EXPECT_LT(j["mean_spp"].get<double>(), j["spp"].get<double>());
+}
+
 }  // namespace
 }  // namespace kousen

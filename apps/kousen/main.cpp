@@ -67,6 +67,15 @@ int main(int argc, char** argv) {
                    "ray-tree=16384 are the defaults; repeatable")
       ->type_name("NAME=N")
       ->allow_extra_args(false);  // one value per --limit: the scene after it stays the scene
+  render
+      ->add_option("--time", o.time,
+                   "Render passes until this many seconds are used (up to --spp, or the spp "
+                   "limit without it)")
+      ->check(CLI::Range(0.0, 1e9));
+  render
+      ->add_option("--preview-every", o.previewEvery,
+                   "Rewrite the output with the image so far every this many seconds")
+      ->check(CLI::Range(0.0, 1e9));
   render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
 
   kousen::TraceOptions t;

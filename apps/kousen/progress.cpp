@@ -19,9 +19,10 @@ std::string clock(double seconds) {
 }  // namespace
 
 ProgressReporter::ProgressReporter(const RenderProgress& progress, uint64_t totalSamples,
-                                   bool enabled)
+                                   bool enabled, double timeBudget)
     : progress_(progress),
       total_(totalSamples),
+      timeBudget_(timeBudget),
       terminal_(::isatty(STDERR_FILENO)),
       start_(std::chrono::steady_clock::now()) {
   if (enabled) thread_ = std::thread([this] { run(); });
@@ -45,9 +46,10 @@ void ProgressReporter::run() {
 }
 
 void ProgressReporter::print(bool final) {
-  const double fraction = total_ ? double(progress_.samplesDone.load()) / double(total_) : 1.0;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  double fraction = total_ ? double(progress_.samplesDone.load()) / double(total_) : 1.0;
+  if (timeBudget_ > 0) fraction = std::min(1.0, std::max(fraction, elapsed / timeBudget_));
   const std::string eta = fraction > 0 ? clock(elapsed * (1 - fraction) / fraction) : "--:--";
   if (terminal_) {
     constexpr int kWidth = 30;

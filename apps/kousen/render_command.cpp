@@ -57,7 +57,8 @@ uint64_t fingerprint(const RenderOptions& o, const Scene& scene, const std::opti
   return h;
 }
 
-nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double seconds) {
+nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double seconds,
+                         double meanSpp) {
   return {{"wall_s", seconds},
           {"rays",
            {{"camera", r.rays.camera},
@@ -72,6 +73,7 @@ nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double sec
           {"width", job.width},
           {"height", job.height},
           {"spp", job.spp},
+          {"mean_spp", meanSpp},  // the samples taken: less than spp after --time or an interrupt
           {"threads", job.threads},
           {"seed", job.seed}};
 }
@@ -115,6 +117,7 @@ int runRender(const RenderOptions& o) {
       std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
     RenderSettings& s = scene.settings;
     if (o.spp) s.spp = *o.spp;
+    if (o.time > 0 && !o.spp) s.spp = limits.spp;  // --time alone: as many samples as fit
     if (o.width) s.width = *o.width;
     if (o.height) s.height = *o.height;
     if (o.maxDepth) s.maxDepth = *o.maxDepth;
@@ -132,6 +135,7 @@ int runRender(const RenderOptions& o) {
                   .threads = workerCount(o.threads),
                   .filter = s.filter,
                   .motionBlur = scene.hasMotion,
+                  .timeLimit = o.time,
                   .cancel = &interrupts.requested()};
     const Camera camera = scene.camera.make(s.width, s.height);
     std::unique_ptr<Integrator> integrator;
@@ -155,22 +159,32 @@ int runRender(const RenderOptions& o) {
     Film film = o.resume.empty() ? Film(s.width, s.height)
                                  : readCheckpoint(o.resume, print, s.width, s.height);
     const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
-    auto lastSave = std::chrono::steady_clock::now();
-    if (!checkpointPath.empty())
-      job.afterPass = [&](const Film& f) {
-        if (std::chrono::steady_clock::now() - lastSave <
-            std::chrono::duration<double>(o.checkpointEvery))
-          return;
+    auto lastSave = std::chrono::steady_clock::now(), lastPreview = lastSave;
+    const bool eightBit = format == ImageFormat::kPng;
+    auto writeOutput = [&](Image image) {
+      writeImage(eightBit ? forDisplay(std::move(image), aov) : image, output,
+                 aov && aovIsData(*aov) ? Encoding::kData : Encoding::kColour);
+    };
+    auto since = [](auto t) {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    };
+    job.afterPass = [&](const Film& f) {
+      if (!checkpointPath.empty() && since(lastSave) >= o.checkpointEvery) {
         writeCheckpoint(checkpointPath, f, print);
         lastSave = std::chrono::steady_clock::now();
-      };
+      }
+      if (o.previewEvery > 0 && since(lastPreview) >= o.previewEvery) {
+        writeOutput(f.resolve());  // atomically, like the final image
+        lastPreview = std::chrono::steady_clock::now();
+      }
+    };
 
     RenderProgress progress;
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     {
       ProgressReporter reporter(progress, uint64_t(job.width) * job.height * uint64_t(job.spp),
-                                !o.quiet);
+                                !o.quiet, o.time);
       result.rays = render(camera, *integrator, job, film, &progress);
     }
     result.image = film.resolve();
@@ -178,11 +192,10 @@ int runRender(const RenderOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!checkpointPath.empty()) writeCheckpoint(checkpointPath, film, print);
 
-    const bool eightBit = format == ImageFormat::kPng;
-    writeImage(eightBit ? forDisplay(std::move(result.image), aov) : result.image, output,
-               aov && aovIsData(*aov) ? Encoding::kData : Encoding::kColour);
+    const double meanSpp = double(film.totalSamples()) / double(pixels);
+    writeOutput(result.image);
     if (!o.statsFile.empty())
-      writeTextAtomically(o.statsFile, statsJson(result, job, seconds).dump(2) + "\n");
+      writeTextAtomically(o.statsFile, statsJson(result, job, seconds, meanSpp).dump(2) + "\n");
     if (result.rays.nonFiniteSamples)
       std::fprintf(stderr,
                    "kousen: warning: %llu samples were NaN or infinite and count as black\n",
@@ -195,8 +208,8 @@ int runRender(const RenderOptions& o) {
                    Limits::hint("ray-tree").c_str());
     if (!o.quiet)
       std::fprintf(stderr,
-                   "kousen: %s: %dx%d, %d spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",
-                   output.c_str(), job.width, job.height, job.spp, job.threads, seconds,
+                   "kousen: %s: %dx%d, %.4g spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",
+                   output.c_str(), job.width, job.height, meanSpp, job.threads, seconds,
                    double(result.rays.total()) * 1e-6,
                    seconds > 0 ? double(result.rays.total()) / seconds * 1e-6 : 0.0);
     if (interrupts.signal()) {

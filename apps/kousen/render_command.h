@@ -18,6 +18,8 @@ struct RenderOptions {
   double checkpointEvery = 60;      // seconds
   uint64_t maxMemory = 0;           // bytes; 0: half of the physical memory
   std::vector<std::string> limits;  // "name=value" for Limits::set
+  double time = 0;                  // seconds; > 0: render passes until the time is used (--time)
+  double previewEvery = 0;          // seconds; > 0: rewrite the output with the image so far
   bool quiet = false;
 };
 

@@ -27,6 +27,7 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
   // Passes of `step` samples: long enough that the barrier between passes costs little,
   // short enough (about a second) for checkpoints between them to be frequent.
   uint32_t step = 1;
+  const auto renderStart = std::chrono::steady_clock::now();
   for (uint32_t s = first; s < uint32_t(job.spp) && !cancelled();) {
     const uint32_t end = std::min(uint32_t(job.spp), s + step);
     const auto passStart = std::chrono::steady_clock::now();
@@ -69,6 +70,10 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
     if (seconds < 0.25) step *= 2;
     if (seconds > 1.0 && step > 1) step /= 2;
     s = end;
+    if (job.timeLimit > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - renderStart).count() >=
+            job.timeLimit)
+      break;
   }
   return total;
 }

@@ -18,6 +18,8 @@ struct RenderJob {
   int threads = 0;  // 0: all hardware threads
   PixelFilter filter = {};
   bool motionBlur = false;  // give each camera ray a random time in the shutter, [0, 1)
+  // Progressive rendering: > 0 stops after the first pass that ends past this many seconds.
+  double timeLimit = 0;
   // Set (from a signal handler, say) to stop: tiles under way finish their sample, no new ones
   // start. The film then holds every finished sample.
   const std::atomic<bool>* cancel = nullptr;
