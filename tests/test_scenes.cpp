@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "kousen/render/path.h"
 #include "test_util.h"
 
 namespace kousen {
@@ -22,7 +23,11 @@ TEST(ExampleScenes, EverySceneLoadsAndRendersWithoutWarnings) {
     scene.settings.width = 32;
     scene.settings.height = 24;
     scene.settings.spp = 1;
-    const RenderResult r = test::renderWhitted(scene, 2);
+    // With the scene's own integrator (a path-traced scene needs a few samples to show light).
+    const bool path = scene.settings.integrator == IntegratorKind::kPath;
+    if (path) scene.settings.spp = 4;
+    const RenderResult r =
+        path ? test::renderWith(scene, PathIntegrator(scene), 2) : test::renderWhitted(scene, 2);
     size_t lit = 0;
     for (const Rgb& p : r.image.pixels) {
       ASSERT_TRUE(isFinite(p));
@@ -31,7 +36,7 @@ TEST(ExampleScenes, EverySceneLoadsAndRendersWithoutWarnings) {
     EXPECT_GT(lit, 0u) << "an all-black picture";
     ++count;
   }
-  EXPECT_GE(count, 9);
+  EXPECT_GE(count, 14);
 }
 
 }  // namespace
