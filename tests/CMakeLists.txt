@@ -12,6 +12,7 @@ add_executable(kousen_tests
   test_pixel_sampler.cpp
   test_sampler.cpp
   test_filter.cpp
+  test_texture.cpp
   test_whitted.cpp
   test_path.cpp
   test_render.cpp

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <memory>
 #include <string>
 
+#include "kousen/material/texture.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {
@@ -9,8 +11,11 @@ namespace kousen {
 // The Whitted/Phong material of the lecture. Every coefficient is an RGB weight.
 struct Material {
   std::string name;
-  Rgb ambient{0.0f};       // k_a, reflectance of the global ambient light (defaults to diffuse)
-  Rgb diffuse{0.8f};       // k_d, Lambertian
+  Rgb ambient{0.0f};  // k_a, reflectance of the global ambient light (defaults to diffuse)
+  Rgb diffuse{0.8f};  // k_d, Lambertian
+  // When set, k_d varies over the surface (and k_a with it, unless given on its own).
+  std::shared_ptr<const Texture> texture;
+  bool ambientFollowsDiffuse = true;
   Rgb specular{0.0f};      // k_s, Phong highlight
   float shininess = 32;    // Phong exponent n
   Rgb reflect{0.0f};       // k_r, mirror reflection
@@ -29,6 +34,11 @@ struct Material {
     const bool lit =
         emissionSides == Sides::kBoth || (emissionSides == Sides::kFront ? side > 0 : side < 0);
     return lit ? emission : Rgb{0.0f};
+  }
+
+  Rgb diffuseAt(const Vec2& uv) const { return texture ? texture->evaluate(uv) : diffuse; }
+  Rgb ambientAt(const Vec2& uv) const {
+    return texture && ambientFollowsDiffuse ? texture->evaluate(uv) : ambient;
   }
 
   // How much light a shadow ray keeps when it passes through this surface.

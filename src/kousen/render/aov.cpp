@@ -25,7 +25,7 @@ Rgb AovIntegrator::li(const Ray& ray, Sampler&, RayCounts& counts) const {
     case Aov::kDepth:
       return Rgb{hit->shapeHit.t * length(ray.d)};
     case Aov::kAlbedo:
-      return hit->material()->diffuse;
+      return hit->material()->diffuseAt(hit->surface(ray).uv);
     case Aov::kNormal:
       return hit->surface(ray).ns;
     case Aov::kUv: {

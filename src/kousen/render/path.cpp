@@ -89,7 +89,7 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
 
     const Vec3 d = normalize(ray.d);
     const Vec3 n = faceForward(si.ns, -d), ng = faceForward(si.ng, -d);
-    const Rgb kd = (Rgb{1.0f} - m.transparency) * m.diffuse;
+    const Rgb kd = (Rgb{1.0f} - m.transparency) * m.diffuseAt(si.uv);
     const float wd = luminance(kd), wr = luminance(m.reflect), wt = luminance(m.transmit),
                 wp = luminance(m.transparency);
     const float total = wd + wr + wt + wp;

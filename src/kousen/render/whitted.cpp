@@ -46,6 +46,7 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
                                     const Vec3& toEye, Sampler& sampler, RayCounts& counts) const {
   // Ambient + Σ over lights of visibility · I · (k_d (N·L) + k_s (R·V)^n), Phong's R = reflect(−L).
   Rgb diffuse{0.0f}, specular{0.0f};
+  const Rgb kd = m.diffuseAt(si.uv);
   const Vec3 ng = faceForward(si.ng, toEye);
   for (const auto& light : scene_.lights) {
     const LightSample ls = light->sample(si.p);
@@ -55,7 +56,7 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
     const Rgb visible = transmittance(shadowRay, ls.atInfinity ? nullptr : &ls.position, counts);
     if (maxComponent(visible) <= 0) continue;
     const Rgb incident = ls.intensity * visible;
-    diffuse += m.diffuse * incident * cosine;
+    diffuse += kd * incident * cosine;
     const float rv = dot(reflect(-ls.wi, n), toEye);
     if (rv > 0 && maxComponent(m.specular) > 0)
       specular += m.specular * incident * std::pow(rv, m.shininess);
@@ -70,14 +71,14 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
       Ray shadowRay = spawnRayTo(si, ls->p);
       shadowRay.tMax = 1 - 1e-4f;  // stop short of the emitter itself
       const Rgb incident = ls->radiance / ls->pdf * transmittance(shadowRay, &ls->p, counts);
-      diffuse += m.diffuse * incident * cosine;
+      diffuse += kd * incident * cosine;
       const float rv = dot(reflect(-ls->wi, n), toEye);
       if (rv > 0 && maxComponent(m.specular) > 0)
         specular += m.specular * incident * std::pow(rv, m.shininess);
     }
   }
   // See-through surfaces show their own body colour only in the part that is not see-through.
-  return (Rgb{1.0f} - m.transparency) * (m.ambient * scene_.ambient + diffuse) + specular +
+  return (Rgb{1.0f} - m.transparency) * (m.ambientAt(si.uv) * scene_.ambient + diffuse) + specular +
          m.emitted(si.ng, toEye);
 }
 

@@ -18,6 +18,7 @@
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
 #include "kousen/geometry/triangle.h"
+#include "kousen/image/image_io.h"
 #include "kousen/scene/error.h"
 #include "kousen/scene/json_node.h"
 #include "kousen/scene/mesh_file.h"
@@ -173,13 +174,14 @@ class Loader {
 
   std::unique_ptr<Material> readMaterial(const JsonNode& n) {
     n.allowKeys({"type", "ambient", "diffuse", "specular", "shininess", "reflect", "transmit",
-                 "transparency", "ior", "roughness", "emission", "emission_sides"});
+                 "transparency", "ior", "roughness", "emission", "emission_sides", "texture"});
     if (auto t = n.find("type"); t && t->string() != "phong")
       t->fail(fmt::format("unknown material type '{}'; available: phong", t->string()));
     auto m = std::make_unique<Material>();
     if (auto v = n.find("diffuse")) m->diffuse = v->colour();
     m->ambient = m->diffuse;
-    if (auto v = n.find("ambient")) m->ambient = v->colour();
+    if (auto v = n.find("ambient")) m->ambient = v->colour(), m->ambientFollowsDiffuse = false;
+    if (auto v = n.find("texture")) m->texture = readTexture(*v);
     if (auto v = n.find("specular")) m->specular = v->colour();
     if (auto v = n.find("shininess")) m->shininess = v->numberInRange(0, 1e6f);
     // Fractions of light passed on: above 1 a branch would create light, and (1 − τ) turn negative.
@@ -201,6 +203,31 @@ class Loader {
         v->fail(fmt::format("unknown side '{}'; available: front, back, both", sides));
     }
     return m;
+  }
+
+  // {"type": "checker", "scale": s, "colours": [even, odd]} or {"type": "image", "file": f}.
+  std::shared_ptr<const Texture> readTexture(const JsonNode& n) {
+    const std::string type = n["type"].string();
+    if (type == "checker") {
+      n.allowKeys({"type", "scale", "colours"});
+      const float scale = n.has("scale") ? n["scale"].numberInRange(0, 1e6f, true) : 8;
+      Rgb even{1.0f}, odd{0.0f};
+      if (auto c = n.find("colours")) {
+        if (c->size() != 2) c->fail(fmt::format("expected 2 colours, got {}", c->size()));
+        even = (*c)[0].colour(), odd = (*c)[1].colour();
+      }
+      return std::make_shared<CheckerTexture>(even, odd, scale);
+    }
+    if (type == "image") {
+      n.allowKeys({"type", "file"});
+      const JsonNode file = n["file"];
+      try {
+        return std::make_shared<ImageTexture>(kousen::readImage(baseDir_ / file.string()));
+      } catch (const InputError& e) {
+        file.fail(e.what());
+      }
+    }
+    n["type"].fail(fmt::format("unknown texture type '{}'; available: checker, image", type));
   }
 
   const Material* materialRef(const JsonNode& n) {
