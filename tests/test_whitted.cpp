@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "kousen/light/light.h"
 #include "test_util.h"
 
 namespace kousen {
@@ -210,6 +211,31 @@ TEST(SoftShadows, AnAreaLightCastsAPenumbra) {
   const int point =
       partlyShadowed("", R"({"type": "point", "position": [0, 3, 0], "intensity": 1})");
   EXPECT_GT(area, 3 * point) << area << " vs " << point;
+}
+
+// A spot light: full intensity within the inner angle, none past the outer, smooth between.
+TEST(SpotLight, ConeWithASmoothEdge) {
+  const SpotLight spot({0, 2, 0}, {0, -1, 0}, Rgb{3.0f}, {1, 0, 0}, 20, 30);
+  auto at = [&](float degrees) {  // a point on the floor seen at this angle off the axis
+    return spot.sample({2 * std::tan(degrees * std::numbers::pi_v<float> / 180), 0, 0}).intensity.x;
+  };
+  EXPECT_EQ(at(0), 3);
+  EXPECT_EQ(at(19), 3);
+  EXPECT_GT(at(25), 0.1f);
+  EXPECT_LT(at(25), 2.9f);
+  EXPECT_GT(at(22), at(28));
+  EXPECT_EQ(at(31), 0);
+  const LightSample s = spot.sample({0, 0, 0});
+  EXPECT_EQ(s.position, Vec3(0, 2, 0));
+  EXPECT_FALSE(s.atInfinity);
+  // In a scene: the floor right below is lit like under a point light, far out it is dark.
+  const Scene scene = test::sceneFromJson(R"({
+    "camera": {"eye": [0, 5, 0.001], "look_at": [0, 0, 0], "fov": 90}, "image": {"width": 9, "height": 9},
+    "lights": [{"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0], "intensity": 1, "angle": 20}],
+    "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {"diffuse": 1}}]})");
+  const Image img = test::renderWhitted(scene).image;
+  EXPECT_NEAR(img.at(4, 4).x, 1, 1e-3f);
+  EXPECT_EQ(img.at(0, 0).x, 0);
 }
 
 }  // namespace

@@ -33,6 +33,20 @@ class PointLight final : public Light {
   Vec3 attenuation_;
 };
 
+// A point light shining into a cone about `direction`: full intensity within `inner` degrees
+// of the axis, none beyond `outer`, a smoothstep of the angle's cosine in between.
+class SpotLight final : public Light {
+ public:
+  SpotLight(const Vec3& position, const Vec3& direction, const Rgb& intensity,
+            const Vec3& attenuation, float innerDegrees, float outerDegrees);
+  LightSample sample(const Vec3& p) const override;
+
+ private:
+  PointLight point_;
+  Vec3 axis_;
+  float cosInner_, cosOuter_;
+};
+
 // Parallel light travelling along `direction` (as from the sun).
 class DirectionalLight final : public Light {
  public:

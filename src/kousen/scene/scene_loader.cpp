@@ -252,21 +252,33 @@ class Loader {
 
   void readLight(const JsonNode& n) {
     const std::string type = n["type"].string();
-    if (type == "point") {
-      n.allowKeys({"type", "position", "intensity", "attenuation"});
+    auto attenuation = [&] {
       Vec3 att{1, 0, 0};
       if (auto a = n.find("attenuation")) {
         att = a->colour();  // three non-negative coefficients
         if (!(maxComponent(att) > 0)) a->fail("attenuation coefficients must not all be zero");
       }
+      return att;
+    };
+    if (type == "point") {
+      n.allowKeys({"type", "position", "intensity", "attenuation"});
+      scene_.lights.push_back(std::make_unique<PointLight>(n["position"].vec3(),
+                                                           n["intensity"].colour(), attenuation()));
+    } else if (type == "spot") {
+      n.allowKeys(
+          {"type", "position", "direction", "intensity", "attenuation", "angle", "inner_angle"});
+      const float outer = n["angle"].numberInRange(0, 180, true);
+      const float inner = n.has("inner_angle") ? n["inner_angle"].numberInRange(0, outer) : outer;
       scene_.lights.push_back(
-          std::make_unique<PointLight>(n["position"].vec3(), n["intensity"].colour(), att));
+          std::make_unique<SpotLight>(n["position"].vec3(), n["direction"].nonZeroVec3(),
+                                      n["intensity"].colour(), attenuation(), inner, outer));
     } else if (type == "directional") {
       n.allowKeys({"type", "direction", "intensity"});
       scene_.lights.push_back(std::make_unique<DirectionalLight>(n["direction"].nonZeroVec3(),
                                                                  n["intensity"].colour()));
     } else {
-      n["type"].fail(fmt::format("unknown light type '{}'; available: point, directional", type));
+      n["type"].fail(
+          fmt::format("unknown light type '{}'; available: point, spot, directional", type));
     }
   }
 
