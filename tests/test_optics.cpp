@@ -61,5 +61,21 @@ TEST(Reflection, MirrorsAboutTheNormal) {
   EXPECT_NEAR(r.y, std::sqrt(0.5f), 1e-6);
 }
 
+// The conductor Fresnel term: at normal incidence ((η−1)² + k²)/((η+1)² + k²), 1 at grazing,
+// a dielectric's ((n−1)/(n+1))² when k = 0, and never outside [0, 1] (no metal adds light).
+TEST(Optics, ConductorFresnelLimits) {
+  for (const auto& [eta, k] : {std::pair{0.2f, 3.9f}, std::pair{1.5f, 0.0f}, std::pair{0.47f, 2.4f},
+                               std::pair{2.9f, 3.1f}}) {
+    const float normal = ((eta - 1) * (eta - 1) + k * k) / ((eta + 1) * (eta + 1) + k * k);
+    EXPECT_NEAR(fresnelConductor(1, eta, k), normal, 1e-5f) << eta << " " << k;
+    EXPECT_NEAR(fresnelConductor(0, eta, k), 1, 1e-5f);
+    for (int i = 0; i <= 100; ++i) {
+      const float f = fresnelConductor(i / 100.0f, eta, k);
+      EXPECT_GE(f, 0);
+      EXPECT_LE(f, 1);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kousen

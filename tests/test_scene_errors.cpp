@@ -246,6 +246,18 @@ TEST(SceneErrors, BadInstances) {
               "objects[0].transform[0].scale", "must not be zero");
 }
 
+TEST(SceneErrors, BadConductors) {
+  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 1,
+                     "material": {"eta": [0.2, 0.4, 1.4]}})"),
+              "objects[0].material", "needs both 'eta' and 'k'");
+  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 1,
+                     "material": {"eta": 1, "k": 3, "reflect": 1}})"),
+              "objects[0].material.reflect", "comes from eta and k");
+  expectError(scene(kCamera, R"({"type": "sphere", "center": [0,0,0], "radius": 1,
+                     "material": {"eta": 0, "k": 3}})"),
+              "objects[0].material.eta", "must be > 0");
+}
+
 TEST(SceneErrors, BadFilters) {
   expectError(scene(kCamera, kSphere, R"(, "image": {"filter": "lanczos"})"), "image.filter",
               "unknown filter 'lanczos'; available: box, tent, gaussian, mitchell");

@@ -5,6 +5,7 @@
 
 #include "kousen/material/texture.h"
 #include "kousen/math/vec.h"
+#include "kousen/render/optics.h"
 
 namespace kousen {
 
@@ -23,7 +24,11 @@ struct Material {
   Rgb transparency{0.0f};  // τ, see-through without bending (the lecture's "extension of the ray")
   float ior = 1;           // refractive index of the inside; the outside is vacuum (1)
   float roughness = 0;     // 0: perfect mirror and clear refraction; up to 1: glossy, blurry
-  Rgb emission{0.0f};      // radiance emitted in every direction of its sides: an area light
+  // A metal: its mirror reflectance is the Fresnel term of the complex index η + ik instead of
+  // the constant k_r.
+  bool conductor = false;
+  Rgb eta{0.0f}, k{0.0f};
+  Rgb emission{0.0f};  // radiance emitted in every direction of its sides: an area light
   // Which side emits: the front is where the geometric normal points (outside a sphere, the
   // side a triangle's vertices run counter-clockwise on).
   enum class Sides { kFront, kBack, kBoth } emissionSides = Sides::kFront;
@@ -36,6 +41,12 @@ struct Material {
     return lit ? emission : Rgb{0.0f};
   }
 
+  // k_r for light arriving at cosine cosI to the normal.
+  Rgb reflectAt(float cosI) const {
+    if (!conductor) return reflect;
+    return {fresnelConductor(cosI, eta.x, k.x), fresnelConductor(cosI, eta.y, k.y),
+            fresnelConductor(cosI, eta.z, k.z)};
+  }
   Rgb diffuseAt(const Vec2& uv) const { return texture ? texture->evaluate(uv) : diffuse; }
   Rgb ambientAt(const Vec2& uv) const {
     return texture && ambientFollowsDiffuse ? texture->evaluate(uv) : ambient;

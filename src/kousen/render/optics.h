@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -15,6 +16,21 @@ inline std::optional<Vec3> refract(const Vec3& D, const Vec3& N, float r) {
   const float k2 = 1 + (w - r) * (w + r);
   if (k2 < 0) return std::nullopt;
   return r * D + (w - std::sqrt(k2)) * N;
+}
+
+// Fresnel reflectance of a conductor with complex refractive index η + ik (per channel) for
+// unpolarized light arriving at cosine cosI, from vacuum: the exact formula (as in pbrt).
+inline float fresnelConductor(float cosI, float eta, float k) {
+  cosI = std::clamp(cosI, 0.0f, 1.0f);
+  const float c2 = cosI * cosI, s2 = 1 - c2;
+  const float t0 = eta * eta - k * k - s2;
+  const float a2b2 = std::sqrt(std::max(0.0f, t0 * t0 + 4 * eta * eta * k * k));
+  const float a = std::sqrt(std::max(0.0f, 0.5f * (a2b2 + t0)));
+  const float t1 = a2b2 + c2, t2 = 2 * cosI * a;
+  const float rs = (t1 - t2) / (t1 + t2);
+  const float t3 = c2 * a2b2 + s2 * s2, t4 = t2 * s2;
+  const float rp = rs * (t3 - t4) / (t3 + t4);
+  return 0.5f * (rs + rp);
 }
 
 }  // namespace kousen

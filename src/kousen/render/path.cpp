@@ -90,7 +90,8 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
     const Vec3 d = normalize(ray.d);
     const Vec3 n = faceForward(si.ns, -d), ng = faceForward(si.ng, -d);
     const Rgb kd = (Rgb{1.0f} - m.transparency) * m.diffuseAt(si.uv);
-    const float wd = luminance(kd), wr = luminance(m.reflect), wt = luminance(m.transmit),
+    const Rgb kr = m.reflectAt(-dot(d, n));
+    const float wd = luminance(kd), wr = luminance(kr), wt = luminance(m.transmit),
                 wp = luminance(m.transparency);
     const float total = wd + wr + wt + wp;
     if (!(total > 0)) break;
@@ -114,7 +115,7 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
       ++counts.reflection;
     } else if (u < wd + wr) {
       wi = glossy(reflect(d, n), false);
-      beta *= m.reflect * (total / wr);
+      beta *= kr * (total / wr);
       delta = true;
       ++counts.reflection;
     } else if (u < wd + wr + wt) {

@@ -116,7 +116,8 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
     const Vec3 w = cosinePowerLobe(ideal, roughnessToExponent(m.roughness), sampler.get2D());
     return (dot(w, ng) < 0) == below ? w : ideal;
   };
-  if (maxComponent(m.reflect) > 0) branch(m.reflect, blur(reflect(d, n), false), counts.reflection);
+  if (const Rgb kr = m.reflectAt(-dot(d, n)); maxComponent(kr) > 0)
+    branch(kr, blur(reflect(d, n), false), counts.reflection);
   branch(m.transparency, d, counts.transparency);  // the view ray's extension, unbent
   if (maxComponent(m.transmit) > 0) {
     // Which medium the ray is in follows from the geometric normal's side.

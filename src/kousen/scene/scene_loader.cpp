@@ -174,7 +174,8 @@ class Loader {
 
   std::unique_ptr<Material> readMaterial(const JsonNode& n) {
     n.allowKeys({"type", "ambient", "diffuse", "specular", "shininess", "reflect", "transmit",
-                 "transparency", "ior", "roughness", "emission", "emission_sides", "texture"});
+                 "transparency", "ior", "roughness", "emission", "emission_sides", "texture", "eta",
+                 "k"});
     if (auto t = n.find("type"); t && t->string() != "phong")
       t->fail(fmt::format("unknown material type '{}'; available: phong", t->string()));
     auto m = std::make_unique<Material>();
@@ -190,6 +191,13 @@ class Loader {
     if (auto v = n.find("transparency")) m->transparency = v->colour(1);
     if (auto v = n.find("ior")) m->ior = v->numberInRange(0, 1e6f, true);
     if (auto v = n.find("roughness")) m->roughness = v->numberInRange(0, 1);
+    if (n.has("eta") != n.has("k")) n.fail("a conductor needs both 'eta' and 'k'");
+    if (n.has("eta")) {
+      if (n.has("reflect")) n["reflect"].fail("a conductor's reflectance comes from eta and k");
+      m->conductor = true;
+      m->eta = n["eta"].colour(), m->k = n["k"].colour();
+      if (!(std::min({m->eta.x, m->eta.y, m->eta.z}) > 0)) n["eta"].fail("must be > 0");
+    }
     if (auto v = n.find("emission")) m->emission = v->colour();
     if (auto v = n.find("emission_sides")) {
       const std::string sides = v->string();
