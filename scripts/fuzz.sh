@@ -23,7 +23,8 @@ seed() {  # target -> seed corpus folder
     gltf) cp scenes/models/*.gltf "$dir" ;;
     rays) ./build-fuzz/kousen rays scenes/models/cornell_box.obj --kind primary -n 4 -o "$dir/four.rays" 2>/dev/null || true ;;
     image) printf '\x02PF\n2 1\n-1.0\n' > "$dir/a.pfm"; head -c 24 /dev/zero >> "$dir/a.pfm"
-           { printf '\x00'; cat docs/images/01-hitmask.png; } > "$dir/b.png" ;;
+           { printf '\x00'; cat docs/images/01-hitmask.png; } > "$dir/b.png"
+           printf '\x03#?RADIANCE\n\n-Y 1 +X 8\n\x02\x02\x00\x08\x88\x40\x88\x40\x88\x40\x88\x80' > "$dir/c.hdr" ;;
   esac
   echo "$dir"
 }

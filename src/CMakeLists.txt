@@ -17,6 +17,7 @@ add_library(kousen_core
   kousen/light/light.cpp
   kousen/material/texture.cpp
   kousen/light/emitters.cpp
+  kousen/light/environment.cpp
   kousen/scene/scene.cpp
   kousen/scene/limits.cpp
   kousen/scene/error.cpp

@@ -13,6 +13,7 @@ add_executable(kousen_tests
   test_sampler.cpp
   test_filter.cpp
   test_texture.cpp
+  test_environment.cpp
   test_whitted.cpp
   test_path.cpp
   test_render.cpp

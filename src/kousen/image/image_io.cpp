@@ -15,6 +15,8 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <sstream>
+#include <vector>
 
 #include "kousen/scene/error.h"
 #include "kousen/util/atomic_file.h"
@@ -95,16 +97,22 @@ void writePng(const Image& image, const std::filesystem::path& path, Encoding en
 Image readPng(const std::filesystem::path& path) {
   FilePtr f = openFile(path, "rb");
   std::string pngMessage;
-  png_structp png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, &pngMessage, pngError, pngWarning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) throw std::runtime_error("libpng: out of memory");
+  // libpng's state is freed however this function is left: by returning, by our exceptions
+  // (a header that lies) or by its error callback's longjmp.
+  struct Reader {
+    png_structp png = nullptr;
+    png_infop info = nullptr;
+    ~Reader() { png_destroy_read_struct(&png, info ? &info : nullptr, nullptr); }
+  } r;
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &pngMessage, pngError, pngWarning);
+  r.info = r.png ? png_create_info_struct(r.png) : nullptr;
+  if (!r.info) throw std::runtime_error("libpng: out of memory");
+  png_structp png = r.png;
+  png_infop info = r.info;
   Image image;
   std::vector<uint8_t> row;
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_read_struct(&png, &info, nullptr);
+  if (setjmp(png_jmpbuf(png)))
     throw InputError(fmt::format("{}: not a readable PNG: {}", path.string(), pngMessage));
-  }
   png_init_io(png, f.get());
   png_read_info(png, info);
   png_set_expand(png);
@@ -123,7 +131,6 @@ Image readPng(const std::filesystem::path& path) {
       image.at(x, y) = {decodeSrgb8(row[3 * x]), decodeSrgb8(row[3 * x + 1]),
                         decodeSrgb8(row[3 * x + 2])};
   }
-  png_destroy_read_struct(&png, &info, nullptr);
   return image;
 }
 
@@ -191,6 +198,61 @@ Image readPfm(const std::filesystem::path& path) {
   return image;
 }
 
+// Radiance RGBE (.hdr): a text header, "-Y height +X width", then scanlines of 4-byte RGBE
+// pixels, each either flat or run-length encoded channel by channel.
+Image readHdr(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  if (!in || (line != "#?RADIANCE" && line != "#?RGBE"))
+    throw InputError(fmt::format("{}: not a Radiance HDR file", path.string()));
+  while (std::getline(in, line) && !line.empty())
+    if (line.starts_with("FORMAT=") && line != "FORMAT=32-bit_rle_rgbe")
+      throw InputError(fmt::format("{}: unsupported {}", path.string(), line));
+  std::getline(in, line);
+  std::istringstream size(line);
+  std::string ys, xs;
+  int h = 0, w = 0;
+  size >> ys >> h >> xs >> w;
+  if (!in || ys != "-Y" || xs != "+X")
+    throw InputError(
+        fmt::format("{}: unsupported orientation '{}' (only -Y H +X W)", path.string(), line));
+  // A run of up to 127 bytes costs 2: no valid file decodes to more than 64 times its size.
+  checkDecodedSize(path, w, h, uint64_t(w) * uint64_t(h) * 4, 64);
+  Image image(w, h);
+  std::vector<uint8_t> row(size_t(w) * 4);
+  auto byte = [&] {
+    const int c = in.get();
+    if (c == EOF) throw InputError(fmt::format("{}: truncated", path.string()));
+    return uint8_t(c);
+  };
+  for (int y = 0; y < h; ++y) {
+    const uint8_t b0 = byte(), b1 = byte(), b2 = byte(), b3 = byte();
+    if (w >= 8 && w < 0x8000 && b0 == 2 && b1 == 2 && ((b2 << 8) | b3) == w) {
+      for (int c = 0; c < 4; ++c)
+        for (int x = 0; x < w;) {
+          int count = byte();
+          const bool run = count > 128;
+          if (run) count -= 128;
+          if (count == 0 || x + count > w)
+            throw InputError(
+                fmt::format("{}: row {}: a run crosses the end of the row", path.string(), y));
+          const uint8_t value = run ? byte() : 0;
+          for (int k = 0; k < count; ++k, ++x) row[size_t(x) * 4 + c] = run ? value : byte();
+        }
+    } else {  // flat pixels; the four bytes read are the first one
+      row[0] = b0, row[1] = b1, row[2] = b2, row[3] = b3;
+      for (size_t i = 4; i < row.size(); ++i) row[i] = byte();
+    }
+    for (int x = 0; x < w; ++x) {
+      const uint8_t* p = &row[size_t(x) * 4];
+      const float f = p[3] ? std::ldexp(1.0f, int(p[3]) - (128 + 8)) : 0;
+      image.at(x, y) = {p[0] * f, p[1] * f, p[2] * f};
+    }
+  }
+  return image;
+}
+
 std::string lowerExtension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -243,6 +305,7 @@ void writeImage(const Image& image, const std::filesystem::path& path, Encoding 
 
 Image readImage(const std::filesystem::path& path) {
   checkReadableFile(path, "image");
+  if (lowerExtension(path) == ".hdr") return readHdr(path);  // read only: never written
   switch (imageFormatFor(path)) {
     case ImageFormat::kPng:
       return readPng(path);

@@ -23,7 +23,7 @@ void writeImage(const Image& image, const std::filesystem::path& path,
 // The largest width or height read or written (the render resolution limit too).
 constexpr int kMaxImageSide = 1 << 15;
 
-// Reads PNG (decoded from sRGB to linear), EXR and PFM. Throws InputError naming the file for a
+// Reads PNG (decoded from sRGB to linear), EXR, PFM and Radiance HDR (RGBE, flat or RLE). Throws InputError naming the file for a
 // missing, unreadable, malformed or truncated image, and for one whose header claims more
 // pixels than the file could hold, before allocating them.
 Image readImage(const std::filesystem::path& path);

@@ -45,20 +45,35 @@ Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Vec3& n, con
     const Ray shadow = ls.atInfinity ? spawnRay(si, ls.wi) : spawnRayTo(si, ls.position);
     if (!scene_.aggregate->occluded(shadow)) sum += kd * kInvPi * ls.intensity * cosine;
   }
-  if (emitters_.empty() || strategy_ == Strategy::kBsdfOnly) return sum;
-
-  const float u = sampler.get1D();
-  const auto ls = emitters_.sample(si.p, u, sampler.get2D());
-  if (!ls) return sum;
-  const float cosine = dot(n, ls->wi);
-  if (cosine <= 0 || dot(ng, ls->wi) <= 0) return sum;
+  if (strategy_ == Strategy::kBsdfOnly) return sum;
+  const float envChoice = environmentChoice();
+  if (envChoice == 0 && emitters_.empty()) return sum;
+  // One light sample: the environment or an emitter, chosen with probability envChoice.
+  float choose = sampler.get1D();
+  const Vec2 u = sampler.get2D();
+  Vec3 wi, target;
+  Rgb le;
+  float pdf;
+  bool atInfinity;
+  if (choose < envChoice) {
+    const EnvironmentMap::Sample es = scene_.environment->sample(u);
+    wi = es.wi, le = es.radiance, pdf = envChoice * es.pdf, atInfinity = true;
+  } else {
+    choose = envChoice > 0 ? (choose - envChoice) / (1 - envChoice) : choose;
+    const auto ls = emitters_.sample(si.p, std::min(choose, 0.99999994f), u);
+    if (!ls) return sum;
+    wi = ls->wi, le = ls->radiance, pdf = (1 - envChoice) * ls->pdf, atInfinity = false;
+    target = ls->p;
+  }
+  const float cosine = dot(n, wi);
+  if (!(pdf > 0) || cosine <= 0 || dot(ng, wi) <= 0 || maxComponent(le) <= 0) return sum;
   ++counts.shadow;
-  Ray shadow = spawnRayTo(si, ls->p);
-  shadow.tMax = 1 - 1e-4f;  // stop short of the emitter itself
+  Ray shadow = atInfinity ? spawnRay(si, wi) : spawnRayTo(si, target);
+  if (!atInfinity) shadow.tMax = 1 - 1e-4f;  // stop short of the emitter itself
   if (scene_.aggregate->occluded(shadow)) return sum;
   const float weight =
-      strategy_ == Strategy::kMis ? powerHeuristic(ls->pdf, diffuseChoice * cosine * kInvPi) : 1;
-  return sum + kd * kInvPi * ls->radiance * (cosine * weight / ls->pdf);
+      strategy_ == Strategy::kMis ? powerHeuristic(pdf, diffuseChoice * cosine * kInvPi) : 1;
+  return sum + kd * kInvPi * le * (cosine * weight / pdf);
 }
 
 Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const {
@@ -71,7 +86,12 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
   for (int depth = 0;; ++depth) {
     const auto hit = scene_.aggregate->intersect(ray);
     if (!hit) {
-      radiance += beta * scene_.background;
+      // The environment is light-sampled too: weigh its BSDF-found share as for emitters.
+      float weight = 1;
+      if (!delta && scene_.environment && strategy_ == Strategy::kLightOnly) weight = 0;
+      if (!delta && scene_.environment && strategy_ == Strategy::kMis)
+        weight = powerHeuristic(bsdfPdf, environmentChoice() * scene_.environment->pdf(ray.d));
+      radiance += beta * scene_.escaped(ray.d) * weight;
       break;
     }
     const SurfaceInteraction si = hit->surface(ray);
@@ -81,8 +101,9 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
       if (!delta && strategy_ == Strategy::kLightOnly)
         weight = emitters_.pdf(hit->primitive, hit->shapeHit.index, from, si) > 0 ? 0 : 1;
       else if (!delta && strategy_ == Strategy::kMis)
-        weight =
-            powerHeuristic(bsdfPdf, emitters_.pdf(hit->primitive, hit->shapeHit.index, from, si));
+        weight = powerHeuristic(bsdfPdf,
+                                (1 - environmentChoice()) *
+                                    emitters_.pdf(hit->primitive, hit->shapeHit.index, from, si));
       radiance += beta * le * weight;
     }
     if (depth >= scene_.settings.maxDepth) break;

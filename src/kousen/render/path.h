@@ -35,6 +35,11 @@ class PathIntegrator final : public Integrator {
   Rgb directLight(const SurfaceInteraction& si, const Vec3& n, const Vec3& ng, const Rgb& kd,
                   float diffuseChoice, Sampler& sampler, RayCounts& counts) const;
 
+  // How often light sampling picks the environment rather than an emitter.
+  float environmentChoice() const {
+    return scene_.environment ? (emitters_.empty() ? 1.0f : 0.5f) : 0.0f;
+  }
+
   const Scene& scene_;
   Strategy strategy_;
   Emitters emitters_;

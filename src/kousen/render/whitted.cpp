@@ -85,7 +85,7 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
 Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree,
                              Sampler& sampler, RayCounts& counts) const {
   const auto hit = scene_.aggregate->intersect(ray);
-  if (!hit) return scene_.background;
+  if (!hit) return scene_.escaped(ray.d);
   const SurfaceInteraction si = hit->surface(ray);
   const Material& m = *hit->material();
   const Vec3 d = normalize(ray.d);

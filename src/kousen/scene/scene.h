@@ -9,9 +9,10 @@
 
 #include "kousen/accel/aggregate.h"
 #include "kousen/camera/camera.h"
-#include "kousen/render/filter.h"
+#include "kousen/light/environment.h"
 #include "kousen/light/light.h"
 #include "kousen/material/material.h"
+#include "kousen/render/filter.h"
 
 namespace kousen {
 
@@ -46,6 +47,11 @@ struct Scene {
   CameraSpec camera;
   RenderSettings settings;
   Rgb background{0.0f};
+  // When set, what rays that escape see instead of `background` (and light for the path tracer).
+  std::unique_ptr<EnvironmentMap> environment;
+  Rgb escaped(const Vec3& direction) const {
+    return environment ? environment->radiance(direction) : background;
+  }
   Rgb ambient{0.0f};
   std::vector<std::unique_ptr<Material>> materials;
   std::vector<std::unique_ptr<Light>> lights;

@@ -40,13 +40,14 @@ class Loader {
   }
 
   void load(const JsonNode& root) {
-    root.allowKeys({"camera", "image", "render", "background", "ambient", "materials", "lights",
-                    "meshes", "objects"});
+    root.allowKeys({"camera", "image", "render", "background", "environment", "ambient",
+                    "materials", "lights", "meshes", "objects"});
     readCamera(root["camera"]);
     if (auto n = root.find("image")) readImage(*n);
     if (auto n = root.find("render")) readRender(*n);
     if (auto n = root.find("background")) scene_.background = n->colour();
     if (auto n = root.find("ambient")) scene_.ambient = n->colour();
+    if (auto n = root.find("environment")) readEnvironment(*n);
     if (auto n = root.find("materials")) readMaterials(*n);
     if (auto n = root.find("lights"))
       for (size_t i = 0; i < n->size(); ++i) readLight((*n)[i]);
@@ -211,6 +212,19 @@ class Loader {
         v->fail(fmt::format("unknown side '{}'; available: front, back, both", sides));
     }
     return m;
+  }
+
+  // {"file": "sky.hdr", "scale": s}: an equirectangular image around the scene.
+  void readEnvironment(const JsonNode& n) {
+    n.allowKeys({"file", "scale"});
+    const float scale = n.has("scale") ? n["scale"].numberInRange(0, 1e9f) : 1;
+    const JsonNode file = n["file"];
+    try {
+      scene_.environment =
+          std::make_unique<EnvironmentMap>(kousen::readImage(baseDir_ / file.string()), scale);
+    } catch (const InputError& e) {
+      file.fail(e.what());
+    }
   }
 
   // {"type": "checker", "scale": s, "colours": [even, odd]} or {"type": "image", "file": f}.

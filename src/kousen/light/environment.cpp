@@ -1,0 +1,90 @@
+#include "kousen/light/environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace kousen {
+
+namespace {
+
+constexpr float kPi = std::numbers::pi_v<float>;
+
+// The index i with cdf[i−1] ≤ u < cdf[i] (cdf ascending to 1), and u rescaled into [0, 1)
+// within that interval for reuse.
+size_t pick(const float* cdf, size_t n, float* u) {
+  const size_t i = std::min<size_t>(size_t(std::upper_bound(cdf, cdf + n, *u) - cdf), n - 1);
+  const float lo = i ? cdf[i - 1] : 0, hi = cdf[i];
+  *u = hi > lo ? std::min((*u - lo) / (hi - lo), 0.99999994f) : 0.5f;
+  return i;
+}
+
+}  // namespace
+
+EnvironmentMap::EnvironmentMap(Image image, float scale) : image_(std::move(image)), scale_(scale) {
+  const int w = image_.width, h = image_.height;
+  texelPdf_.resize(size_t(w) * h);
+  cdf_.resize(size_t(w) * h);
+  rowCdf_.resize(h);
+  double total = 0;
+  for (int y = 0; y < h; ++y) {
+    const float sinTheta = std::sin(kPi * (y + 0.5f) / float(h));
+    double row = 0;
+    for (int x = 0; x < w; ++x) {
+      const Rgb c = image_.at(x, y);
+      const float weight = isFinite(c) ? std::max(0.0f, luminance(c)) * sinTheta : 0;
+      texelPdf_[size_t(y) * w + x] = weight;
+      row += weight;
+      cdf_[size_t(y) * w + x] = float(row);
+    }
+    for (int x = 0; x < w; ++x)
+      cdf_[size_t(y) * w + x] = row > 0 ? float(cdf_[size_t(y) * w + x] / row) : float(x + 1) / w;
+    total += row;
+    rowCdf_[y] = float(total);
+  }
+  for (int y = 0; y < h; ++y) rowCdf_[y] = total > 0 ? float(rowCdf_[y] / total) : float(y + 1) / h;
+  for (float& p : texelPdf_) p = total > 0 ? float(p / total) : 1.0f / float(w * h);
+}
+
+void EnvironmentMap::texel(const Vec3& d, int* x, int* y) const {
+  const Vec3 n = normalize(d);
+  const float theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
+  const float phi = std::atan2(n.x, -n.z);  // 0 looking along −z, the image's centre
+  const float u = (phi + kPi) / (2 * kPi), v = theta / kPi;
+  *x = std::clamp(int(u * float(image_.width)), 0, image_.width - 1);
+  *y = std::clamp(int(v * float(image_.height)), 0, image_.height - 1);
+}
+
+Rgb EnvironmentMap::radiance(const Vec3& direction) const {
+  int x, y;
+  texel(direction, &x, &y);
+  const Rgb c = image_.at(x, y);
+  return isFinite(c) ? c * scale_ : Rgb{0.0f};
+}
+
+EnvironmentMap::Sample EnvironmentMap::sample(const Vec2& uv) const {
+  const int w = image_.width, h = image_.height;
+  float v = uv.x, u = uv.y;
+  const size_t y = pick(rowCdf_.data(), size_t(h), &v);
+  const size_t x = pick(&cdf_[y * size_t(w)], size_t(w), &u);
+  // A uniform point within the texel (the rescaled remainders of u and v).
+  const float theta = kPi * (float(y) + v) / float(h),
+              phi = 2 * kPi * (float(x) + u) / float(w) - kPi;
+  const float sinTheta = std::sin(theta);
+  const Vec3 wi{sinTheta * std::sin(phi), std::cos(theta), -sinTheta * std::cos(phi)};
+  const float p = texelPdf_[y * size_t(w) + x];
+  const float pdf = sinTheta > 0 ? p * float(w) * float(h) / (2 * kPi * kPi * sinTheta) : 0;
+  return {wi, image_.at(int(x), int(y)) * scale_, pdf};
+}
+
+float EnvironmentMap::pdf(const Vec3& direction) const {
+  int x, y;
+  texel(direction, &x, &y);
+  const Vec3 n = normalize(direction);
+  const float sinTheta = std::sqrt(std::max(0.0f, 1 - n.y * n.y));
+  const float p = texelPdf_[size_t(y) * image_.width + x];
+  return sinTheta > 0 ? p * float(image_.width) * float(image_.height) / (2 * kPi * kPi * sinTheta)
+                      : 0;
+}
+
+}  // namespace kousen

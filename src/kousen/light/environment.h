@@ -1,0 +1,38 @@
+#pragma once
+
+#include <vector>
+
+#include "kousen/image/image.h"
+#include "kousen/math/vec.h"
+
+namespace kousen {
+
+// Light from infinitely far away in every direction, from an equirectangular (latitude–
+// longitude) image: +y is up (the image's top row), the image's centre column looks along −z.
+// Sampled in proportion to luminance × sin θ, the texel's solid angle, so bright suns and
+// windows are found by light sampling instead of by chance.
+class EnvironmentMap {
+ public:
+  EnvironmentMap(Image image, float scale);
+
+  Rgb radiance(const Vec3& direction) const;  // direction need not be unit
+  struct Sample {
+    Vec3 wi;  // unit, towards the environment
+    Rgb radiance;
+    float pdf;  // solid angle
+  };
+  Sample sample(const Vec2& u) const;
+  float pdf(const Vec3& direction) const;  // of sample() drawing it
+
+ private:
+  // The texel a direction falls in, and its polar angle's sine.
+  void texel(const Vec3& d, int* x, int* y) const;
+
+  Image image_;
+  float scale_;
+  std::vector<float> rowCdf_;    // marginal over rows
+  std::vector<float> cdf_;       // per row, conditional over its columns (width entries each)
+  std::vector<float> texelPdf_;  // discrete probability of each texel
+};
+
+}  // namespace kousen

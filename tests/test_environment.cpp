@@ -1,0 +1,132 @@
+// Environment light: the Radiance HDR reader, the map's sampling density, and the path tracer
+// lit by it against the analytic value.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "kousen/image/image_io.h"
+#include "kousen/light/environment.h"
+#include "kousen/render/path.h"
+#include "kousen/scene/error.h"
+#include "test_util.h"
+
+namespace kousen {
+namespace {
+
+namespace fs = std::filesystem;
+
+// An RGBE pixel: mantissas r, g, b and the shared exponent e (value m · 2^(e − 136)).
+std::string rgbe(int r, int g, int b, int e) { return {char(r), char(g), char(b), char(e)}; }
+
+fs::path writeHdr(const std::string& name, int w, int h, const std::string& pixels) {
+  return test::writeTemp("environment-tests", name,
+                         "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y " + std::to_string(h) + " +X " +
+                             std::to_string(w) + "\n" + pixels);
+}
+
+TEST(HdrReader, FlatAndRunLengthScanlines) {
+  // Flat: two pixels (1, 0.5, 0.25) and black.
+  const Image flat =
+      readImage(writeHdr("flat.hdr", 2, 1, rgbe(128, 64, 32, 129) + rgbe(0, 0, 0, 0)));
+  EXPECT_EQ(flat.at(0, 0), Rgb(1, 0.5f, 0.25f));
+  EXPECT_EQ(flat.at(1, 0), Rgb(0.0f));
+  // Run-length encoded: a row of 8, each channel as a run (count + 128) or literals.
+  std::string row = "\x02\x02" + std::string(1, '\0') + "\x08";
+  row += {char(0x88), char(64)};                                  // red: a run of 8 × 64
+  row += std::string("\x08\x00\x10\x20\x30\x40\x50\x60\x70", 9);  // green: 8 literals
+  row += {char(0x88), char(0)};                                   // blue: 0
+  row += {char(0x88), char(136)};                                 // the exponent: 2^0
+  const Image rle = readImage(writeHdr("rle.hdr", 8, 1, row));
+  EXPECT_EQ(rle.at(0, 0), Rgb(64, 0, 0));
+  EXPECT_EQ(rle.at(3, 0), Rgb(64, 48, 0));
+  // Lies and truncation are refused.
+  EXPECT_THROW(readImage(writeHdr("short.hdr", 2, 2, rgbe(1, 1, 1, 128))), InputError);
+  EXPECT_THROW(readImage(writeHdr("huge.hdr", 30000, 30000, rgbe(1, 1, 1, 128))), InputError);
+  std::string bad = row;
+  bad[4] = char(0x80 + 9);  // a run longer than the row
+  EXPECT_THROW(readImage(writeHdr("run.hdr", 8, 1, bad)), InputError);
+  EXPECT_THROW(readImage(test::writeTemp("environment-tests", "x.hdr", "not an hdr")), InputError);
+}
+
+TEST(HdrReader, ReadsTheSharedEnvironmentMaps) {
+  const fs::path file = fs::path(KOUSEN_SHARED_DIR) / "data/env/venice_sunset_1k.hdr";
+  if (!fs::exists(file)) GTEST_SKIP() << "needs ../shared/data";
+  const Image img = readImage(file);
+  EXPECT_EQ(img.width, 1024);
+  EXPECT_EQ(img.height, 512);
+  // Decoded independently from the file's bytes: row 1, column 5.
+  EXPECT_EQ(img.at(5, 1), Rgb(0.234375f, 0.3984375f, 0.73828125f));
+}
+
+// A map with a bright patch: its density integrates to 1 over the sphere and is the one
+// sample() reports.
+TEST(EnvironmentMap, SamplingDensityIsNormalizedAndConsistent) {
+  Image img(32, 16);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 32; ++x) img.at(x, y) = Rgb{0.1f + (x == 20 && y == 5 ? 50.0f : 0.0f)};
+  const EnvironmentMap env(img, 2);
+  // ∫ pdf dω on a grid eight times finer than the texels (midpoints; dω = sin θ dθ dφ).
+  const double pi = std::numbers::pi;
+  const int nt = 128, np = 256;
+  double integral = 0;
+  for (int i = 0; i < nt; ++i)
+    for (int j = 0; j < np; ++j) {
+      const double theta = pi * (i + 0.5) / nt, phi = 2 * pi * (j + 0.5) / np - pi;
+      const Vec3 d{float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)),
+                   float(-std::sin(theta) * std::cos(phi))};
+      integral += env.pdf(d) * std::sin(theta) * (pi / nt) * (2 * pi / np);
+    }
+  EXPECT_NEAR(integral, 1, 1e-3);
+  for (uint32_t i = 0; i < 1000; ++i) {
+    Sampler s(1, i);
+    const EnvironmentMap::Sample es = env.sample(s.get2D());
+    ASSERT_NEAR(length(es.wi), 1, 1e-5f);
+    EXPECT_NEAR(es.pdf, env.pdf(es.wi), 1e-3f * es.pdf);
+    EXPECT_EQ(es.radiance, env.radiance(es.wi));
+  }
+  EXPECT_EQ(env.radiance({0, 1, 0}), Rgb(0.2f));  // scaled by 2
+}
+
+// A Lambertian plane of albedo a under a uniform sky of radiance L: irradiance π·L, radiance
+// a·L. With a bright patch in the sky, light sampling alone, BSDF sampling alone and MIS agree.
+TEST(EnvironmentMap, LambertianPlaneUnderTheSky) {
+  auto plane = [](const std::string& sky) {
+    return test::sceneFromJson(R"({
+      "camera": {"eye": [0, 1, 0], "view": [0, -1, 0], "up": [0, 0, 1], "fov": 0.5},
+      "image": {"width": 8, "height": 8, "spp": 512},
+      "render": {"integrator": "path", "max_depth": 1},
+      "environment": {"file": ")" +
+                               sky + R"(", "scale": 1.5},
+      "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {"diffuse": 0.5}}]})");
+  };
+  auto mean = [](const Image& img) {
+    double s = 0;
+    for (const Rgb& p : img.pixels) s += p.x;
+    return s / double(img.pixels.size());
+  };
+  Image uniform(16, 8);
+  for (Rgb& p : uniform.pixels) p = Rgb{2.0f};
+  const fs::path flat = fs::temp_directory_path() / "kousen-sky-uniform.pfm";
+  writeImage(uniform, flat);
+  using S = PathIntegrator::Strategy;
+  const Scene a = plane(flat.string());
+  for (S s : {S::kMis, S::kLightOnly, S::kBsdfOnly})
+    EXPECT_NEAR(mean(test::renderWith(a, PathIntegrator(a, s)).image), 0.5 * 2 * 1.5, 0.02)
+        << int(s);
+
+  Image patchy = uniform;
+  patchy.at(5, 1) = Rgb{400.0f};  // a small sun high in the sky
+  const fs::path sun = fs::temp_directory_path() / "kousen-sky-sun.pfm";
+  writeImage(patchy, sun);
+  const Scene b = plane(sun.string());
+  const double mis = mean(test::renderWith(b, PathIntegrator(b, S::kMis)).image);
+  EXPECT_GT(mis, 1.6);  // brighter than the uniform sky
+  EXPECT_NEAR(mean(test::renderWith(b, PathIntegrator(b, S::kLightOnly)).image), mis, 0.03 * mis);
+  EXPECT_NEAR(mean(test::renderWith(b, PathIntegrator(b, S::kBsdfOnly)).image), mis, 0.1 * mis);
+}
+
+}  // namespace
+}  // namespace kousen
