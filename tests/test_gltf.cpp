@@ -135,7 +135,8 @@ TEST(GltfReader, IndexedQuadWithNormalsUvsAndMaterial) {
   EXPECT_EQ(m.mesh->normals[3], Vec3(0, 0, 1));
   ASSERT_EQ(m.mesh->uvs.size(), 4u);
   EXPECT_EQ(m.mesh->uvs[2].x, 1.0f);
-  EXPECT_EQ(m.mesh->uvs[2].y, 1.0f);
+  EXPECT_EQ(m.mesh->uvs[2].y, 0.0f);  // glTF's v = 1 is the image's bottom: Kousen's v = 0
+  EXPECT_EQ(m.mesh->uvs[0].y, 1.0f);
   ASSERT_EQ(m.materials.size(), 1u);
   EXPECT_EQ(m.materials[0].name, "red");
   EXPECT_EQ(m.materials[0].diffuse, Rgb(0.8f, 0.1f, 0.1f));
@@ -154,6 +155,18 @@ TEST(GltfReader, NodeHierarchyTransforms) {
   EXPECT_NEAR(v.x, 10, 1e-5);
   EXPECT_NEAR(v.y, 2, 1e-5);
   EXPECT_NEAR(v.z, 0, 1e-5);
+}
+
+// A mirroring node keeps the triangles' front side (glTF: clockwise under a negative
+// determinant), as TriangleMesh::apply does.
+TEST(GltfReader, MirroredNodesKeepTheFrontSide) {
+  Gltf g = triangle();
+  g.doc["nodes"][0]["scale"] = {-1, 1, 1};
+  const MeshFile m = read(g);
+  const TriangleMesh& t = *m.mesh;
+  const Vec3 p0 = t.positions[t.indices[0]], p1 = t.positions[t.indices[1]],
+             p2 = t.positions[t.indices[2]];
+  EXPECT_GT(cross(p1 - p0, p2 - p0).z, 0);
 }
 
 TEST(GltfReader, ColumnMajorMatrix) {
@@ -221,6 +234,15 @@ TEST(GltfReader, ExternalBufferFile) {
   d["buffers"] = {{{"byteLength", g.buffer.size()}, {"uri", "tri.bin"}}};
   EXPECT_EQ(readMeshFile(writeTemp("external.gltf", d.dump())).mesh->triangleCount(), 1u);
 
+  // A buffer file larger than the memory limit is not read at all.
+  try {
+    readMeshFile(writeTemp("external.gltf", d.dump()), 16);
+    ADD_FAILURE() << "read past the limit";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than the memory limit"), std::string::npos)
+        << e.what();
+  }
+
   d["buffers"][0]["uri"] = "missing.bin";
   EXPECT_NE(errorOf(writeTemp("missing.gltf", d.dump())), "");
   // A device as a buffer would never end: refused, not read.
@@ -256,6 +278,7 @@ TEST(GltfReader, MalformedFilesNameTheProblem) {
       {"/meshes/0/primitives/0/attributes", {{"NORMAL", 0}}, "has no POSITION"},
       {"/meshes/0/primitives/0/material", 2, "refers to material 2, but the file has 0"},
       {"/extensionsRequired", {"KHR_draco_mesh_compression"}, "KHR_draco_mesh_compression"},
+      {"/nodes/0/matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 2}, "is not affine"},
   };
   for (const auto& [pointer, value, fragment] : edits) {
     Gltf g = triangle();

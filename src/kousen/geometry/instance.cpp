@@ -21,8 +21,9 @@ SurfaceInteraction Instance::surface(const Ray& ray, const ShapeHit& hit) const 
   SurfaceInteraction local = shape_.surface(toLocal(ray), hit);
   SurfaceInteraction si = local;
   si.p = toWorld_.point(local.p, local.pError, &si.pError);
-  si.ng = normalize(toWorld_.normal(local.ng));
   si.ns = normalize(toWorld_.normal(local.ns));
+  // A non-uniform scale can turn the two normals apart: keep ns in ng's hemisphere.
+  si.ng = faceForward(normalize(toWorld_.normal(local.ng)), si.ns);
   return si;
 }
 

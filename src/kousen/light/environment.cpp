@@ -26,24 +26,32 @@ EnvironmentMap::EnvironmentMap(Image image, float scale) : image_(std::move(imag
   texelPdf_.resize(size_t(w) * h);
   cdf_.resize(size_t(w) * h);
   rowCdf_.resize(h);
+  // Sums in double, normalized before they become floats: a float EXR may hold values near
+  // FLT_MAX, whose sums a float could not represent.
+  std::vector<double> weight(size_t(w) * h), rowSum(h);
   double total = 0;
   for (int y = 0; y < h; ++y) {
-    const float sinTheta = std::sin(kPi * (y + 0.5f) / float(h));
-    double row = 0;
+    const double sinTheta = std::sin(kPi * (y + 0.5) / double(h));
     for (int x = 0; x < w; ++x) {
       const Rgb c = image_.at(x, y);
-      const float weight = isFinite(c) ? std::max(0.0f, luminance(c)) * sinTheta : 0;
-      texelPdf_[size_t(y) * w + x] = weight;
-      row += weight;
-      cdf_[size_t(y) * w + x] = float(row);
+      weight[size_t(y) * w + x] = isFinite(c) ? std::max(0.0, double(luminance(c))) * sinTheta : 0;
+      rowSum[y] += weight[size_t(y) * w + x];
     }
-    for (int x = 0; x < w; ++x)
-      cdf_[size_t(y) * w + x] = row > 0 ? float(cdf_[size_t(y) * w + x] / row) : float(x + 1) / w;
-    total += row;
-    rowCdf_[y] = float(total);
+    total += rowSum[y];
   }
-  for (int y = 0; y < h; ++y) rowCdf_[y] = total > 0 ? float(rowCdf_[y] / total) : float(y + 1) / h;
-  for (float& p : texelPdf_) p = total > 0 ? float(p / total) : 1.0f / float(w * h);
+  double rows = 0;
+  for (int y = 0; y < h; ++y) {
+    double run = 0;
+    for (int x = 0; x < w; ++x) {
+      const size_t i = size_t(y) * w + x;
+      run += weight[i];
+      cdf_[i] = rowSum[y] > 0 ? float(run / rowSum[y]) : float(x + 1) / float(w);
+      texelPdf_[i] = total > 0 ? float(weight[i] / total) : 1.0f / float(size_t(w) * h);
+    }
+    rows += rowSum[y];
+    rowCdf_[y] = total > 0 ? float(rows / total) : float(y + 1) / float(h);
+  }
+  rowCdf_.back() = 1;
 }
 
 void EnvironmentMap::texel(const Vec3& d, int* x, int* y) const {
@@ -74,7 +82,8 @@ EnvironmentMap::Sample EnvironmentMap::sample(const Vec2& uv) const {
   const Vec3 wi{sinTheta * std::sin(phi), std::cos(theta), -sinTheta * std::cos(phi)};
   const float p = texelPdf_[y * size_t(w) + x];
   const float pdf = sinTheta > 0 ? p * float(w) * float(h) / (2 * kPi * kPi * sinTheta) : 0;
-  return {wi, image_.at(int(x), int(y)) * scale_, pdf};
+  const Rgb c = image_.at(int(x), int(y));
+  return {wi, isFinite(c) ? c * scale_ : Rgb{0.0f}, pdf};
 }
 
 float EnvironmentMap::pdf(const Vec3& direction) const {

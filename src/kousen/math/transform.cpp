@@ -108,9 +108,9 @@ Vec3 Transform::point(const Vec3& p) const {
 Vec3 Transform::point(const Vec3& p, const Vec3& pError, Vec3* error) const {
   for (int i = 0; i < 3; ++i) {
     const auto& row = m_.m[i];
-    (*error)[i] = (gamma(3) + 1) * (std::abs(row[0]) * pError.x + std::abs(row[1]) * pError.y +
+    (*error)[i] = (gamma(4) + 1) * (std::abs(row[0]) * pError.x + std::abs(row[1]) * pError.y +
                                     std::abs(row[2]) * pError.z) +
-                  gamma(3) * (std::abs(row[0] * p.x) + std::abs(row[1] * p.y) +
+                  gamma(4) * (std::abs(row[0] * p.x) + std::abs(row[1] * p.y) +
                               std::abs(row[2] * p.z) + std::abs(row[3]));
   }
   return point(p);

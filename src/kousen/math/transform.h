@@ -35,7 +35,7 @@ class Transform {
   Vec3 point(const Vec3& p) const;
   // The transformed point and, in *error, a bound on its absolute error given the bound
   // `pError` on p's (pbrt, 3rd ed., sec. 3.9.4): the old error carried through the matrix,
-  // plus the rounding of the products and sums.
+  // plus the rounding of the products and sums (γ₄: point() sums its four terms in order).
   Vec3 point(const Vec3& p, const Vec3& pError, Vec3* error) const;
   Vec3 vector(const Vec3& v) const;
   Vec3 normal(const Vec3& n) const;  // not normalized

@@ -16,8 +16,8 @@ namespace kousen {
 // The material's lobes, each chosen with probability in proportion to its weight: Lambertian
 // diffuse (1 − τ)·k_d/π, a perfect mirror k_r, a smooth dielectric k_t (Fresnel reflection or
 // refraction by `ior`), and straight pass-through τ. `emission` is radiance from both sides.
-// The background is a constant environment seen by escaping paths; `ambient` and the Phong
-// highlight are Whitted-only and ignored here.
+// Escaping paths see the environment map (light-sampled too, by MIS) or the constant
+// background; `ambient` and the Phong highlight are Whitted-only and ignored here.
 class PathIntegrator final : public Integrator {
  public:
   // How direct light from emitters is estimated; all three converge to the same image.

@@ -21,8 +21,10 @@ bool fileExists(const std::string& path, void*) {
   return std::filesystem::exists(path, ec);  // readWholeFile says why a device is refused
 }
 std::string expandPath(const std::string& path, void*) { return path; }
+// `limit` (the user data) points to the most bytes a buffer or image file may have: a small
+// .gltf must not make us read a 20 GB file it names.
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                   void*) {
+                   void* limit) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     *err = fmt::format("'{}' is not a regular file", path);
@@ -32,6 +34,10 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
   const uint64_t size = std::filesystem::file_size(path, ec);
   if (!in || ec) {
     *err = fmt::format("cannot read '{}': {}", path, std::strerror(errno));
+    return false;
+  }
+  if (size > *static_cast<const uint64_t*>(limit)) {
+    *err = fmt::format("'{}' has {} MiB, more than the memory limit allows", path, size >> 20);
     return false;
   }
   out->resize(size);
@@ -200,6 +206,8 @@ std::optional<Transform> localTransform(const tinygltf::Node& node, const Reader
   };
   if (!node.matrix.empty()) {
     finite(node.matrix, 16, "matrix");
+    if (node.matrix[3] != 0 || node.matrix[7] != 0 || node.matrix[11] != 0 || node.matrix[15] != 1)
+      r.fail("node {}: 'matrix' is not affine (its last row must be 0 0 0 1)", index);
     for (int row = 0; row < 4; ++row)
       for (int col = 0; col < 4; ++col) m.m[row][col] = float(node.matrix[col * 4 + row]);
   } else {
@@ -257,7 +265,7 @@ MeshFile readGltf(const std::filesystem::path& path, uint64_t maxBytes) {
   checkReadableFile(path, "mesh");
 
   tinygltf::TinyGLTF loader;
-  loader.SetFsCallbacks({&fileExists, &expandPath, &readWholeFile, &refuseWrite, nullptr});
+  loader.SetFsCallbacks({&fileExists, &expandPath, &readWholeFile, &refuseWrite, &maxBytes});
   loader.SetImageLoader(&skipImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
@@ -324,17 +332,22 @@ MeshFile readGltf(const std::filesystem::path& path, uint64_t maxBytes) {
   uint64_t bytes = 0;
   for (const Placed& p : placed)
     for (const tinygltf::Primitive& prim : model.meshes[p.mesh].primitives) {
-      auto count = [&](int a) {
-        return a >= 0 && size_t(a) < model.accessors.size() ? model.accessors[a].count : 0;
+      // Counts come from the file: capped before they are multiplied, and the sum checked as
+      // it grows, so no product or total can wrap around.
+      const uint64_t cap = uint64_t(1) << 40;
+      auto count = [&](int a) -> uint64_t {
+        return a >= 0 && size_t(a) < model.accessors.size()
+                   ? std::min<uint64_t>(model.accessors[a].count, cap)
+                   : 0;
       };
       const auto pos = prim.attributes.find("POSITION");
       const uint64_t vertices = pos == prim.attributes.end() ? 0 : count(pos->second);
       const uint64_t corners = prim.indices >= 0 ? count(prim.indices) : vertices;
       bytes += vertices * sizeof(Vec3) * 2 + vertices * sizeof(Vec2) + corners * 4 * 8;
+      if (bytes > maxBytes)
+        r.fail("its nodes place more than {} MiB of triangles, more than the memory limit allows",
+               maxBytes >> 20);
     }
-  if (bytes > maxBytes)
-    r.fail("its nodes place {} MiB of triangles, more than the memory limit allows ({} MiB)",
-           bytes >> 20, maxBytes >> 20);
 
   auto mesh = std::make_shared<TriangleMesh>();
   bool allHaveNormals = true, allHaveUvs = true;
@@ -383,7 +396,8 @@ MeshFile readGltf(const std::filesystem::path& path, uint64_t maxBytes) {
         if (uvs.count != positions.count)
           r.fail("{}: {} texture coordinates for {} vertices", what, uvs.count, positions.count);
         for (size_t i = 0; i < uvs.count; ++i) {
-          const Vec2 uv{float(uvs.component(i, 0)), float(uvs.component(i, 1))};
+          // glTF's v runs down from the image's top; Kousen's runs up from its bottom.
+          const Vec2 uv{float(uvs.component(i, 0)), 1 - float(uvs.component(i, 1))};
           if (!std::isfinite(uv.x) || !std::isfinite(uv.y))
             r.fail("{}: texture coordinate {} is not finite", what, i);
           mesh->uvs.push_back(uv);
@@ -415,7 +429,10 @@ MeshFile readGltf(const std::filesystem::path& path, uint64_t maxBytes) {
       if (material >= int(out.materials.size()))
         r.fail("{} refers to material {}, but the file has {}", what, material,
                out.materials.size());
+      // A mirroring transform turns counter-clockwise into clockwise: keep the front side.
+      const bool flip = p.toWorld.swapsHandedness();
       auto triangle = [&](uint32_t a, uint32_t b, uint32_t c) {
+        if (flip) std::swap(b, c);
         mesh->indices.insert(mesh->indices.end(), {base + a, base + b, base + c});
         out.triangleMaterial.push_back(material);
       };
