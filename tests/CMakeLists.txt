@@ -11,6 +11,7 @@ add_executable(kousen_tests
   test_transform.cpp
   test_pixel_sampler.cpp
   test_sampler.cpp
+  test_sampling.cpp
   test_filter.cpp
   test_texture.cpp
   test_environment.cpp
