@@ -12,6 +12,7 @@ add_executable(kousen_tests
   test_pixel_sampler.cpp
   test_sampler.cpp
   test_sampling.cpp
+  test_bsdf.cpp
   test_filter.cpp
   test_texture.cpp
   test_environment.cpp

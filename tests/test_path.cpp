@@ -1,5 +1,6 @@
 // The path tracer against analytic radiance: the furnace, a point light's and a spherical area
-// light's irradiance on a Lambertian plane, and the three direct-light strategies agreeing.
+// light's irradiance on a Lambertian (and a coated) plane, and the three direct-light strategies
+// agreeing, for diffuse and for every rough lobe.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -96,6 +97,51 @@ TEST(PathTracer, TriangleLightStrategiesAgree) {
     EXPECT_NEAR(mean(renderPath(scene, s).image).x, mis, 0.04f * mis) << "strategy " << int(s);
 }
 
+// The same quad light seen in rough reflection and refraction: a rough mirror, a rough gold
+// conductor, a coated (plastic) plane and rough glass. The light's glossy image is found by
+// light sampling and by the GGX sampling alike, so the three strategies agree only if every
+// lobe's f, pdf and sample are consistent.
+TEST(PathTracer, RoughLobesStrategiesAgree) {
+  // (Rough glass is seen from below: the light refracted through it, leaving the glass.)
+  const std::pair<const char*, float> cases[] = {
+      {R"({"diffuse": 0, "reflect": 1, "roughness": 0.3})", 1},
+      {R"({"diffuse": 0, "eta": [0.2, 0.92, 1.1], "k": [3.9, 2.45, 2.14], "roughness": 0.1})", 1},
+      {R"({"diffuse": 0.5, "coat": {"ior": 1.5, "roughness": 0.2}})", 1},
+      {R"({"diffuse": 0, "transmit": 1, "ior": 1.5, "roughness": 0.4})", -1}};
+  for (const auto& [material, eyeY] : cases) {
+    const Scene scene = test::sceneFromJson(fmt::format(R"({{
+      "camera": {{"eye": [0, {1}, 0.3], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov": 30}},
+      "image": {{"width": 8, "height": 8, "spp": 1024}},
+      "render": {{"integrator": "path", "max_depth": 1}},
+      "materials": {{"light": {{"diffuse": 0, "emission": 2}}}},
+      "objects": [{{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {0}}},
+                  {{"type": "triangle", "vertices": [[-1, 2, -1], [1, 2, -1], [1, 2, 1]], "material": "light"}},
+                  {{"type": "triangle", "vertices": [[-1, 2, -1], [1, 2, 1], [-1, 2, 1]], "material": "light"}}]}})",
+                                                        material, eyeY));
+    const float mis = mean(renderPath(scene, Strategy::kMis).image).x;
+    EXPECT_GT(mis, 0.05f) << material;
+    for (Strategy s : {Strategy::kLightOnly, Strategy::kBsdfOnly})
+      EXPECT_NEAR(mean(renderPath(scene, s).image).x, mis, 0.04f * mis)
+          << material << ", strategy " << int(s);
+  }
+}
+
+// A coated Lambertian plane straight under a point light, seen from straight above: the light
+// enters and leaves the coat at normal incidence, so the radiance is a/π·(1 − F0)²·I/h² with
+// F0 = ((η − 1)/(η + 1))²; the smooth coat's own mirror image of a point light is invisible.
+TEST(PathTracer, PointLightOnACoatedPlane) {
+  const Scene scene = test::sceneFromJson(R"({
+    "camera": {"eye": [0, 1, 0], "view": [0, -1, 0], "up": [0, 0, 1], "fov": 0.5},
+    "image": {"width": 4, "height": 4, "spp": 4},
+    "render": {"integrator": "path", "max_depth": 1},
+    "lights": [{"type": "point", "position": [0, 2, 0], "intensity": 3, "attenuation": [0, 0, 1]}],
+    "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0],
+                 "material": {"diffuse": 0.5, "coat": {"ior": 1.5}}}]})");
+  const float f0 = 0.04f;
+  const float expected = 0.5f * std::numbers::inv_pi_v<float> * (1 - f0) * (1 - f0) * 3 / 4;
+  for (const Rgb& p : renderPath(scene).image.pixels) EXPECT_NEAR(p.x, expected, 2e-3f * expected);
+}
+
 // Tiny very bright lights and grazing angles: noisy, but never NaN or infinite.
 TEST(PathTracer, NoNonFiniteSamplesOnAHardScene) {
   const Scene scene = test::sceneFromJson(R"({
@@ -105,6 +151,9 @@ TEST(PathTracer, NoNonFiniteSamplesOnAHardScene) {
     "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {"diffuse": 0.9, "reflect": 0.05}},
                 {"type": "sphere", "center": [0, 0.0002, 0], "radius": 0.0001, "material": {"emission": 1e12}},
                 {"type": "sphere", "center": [1, 1, -2], "radius": 1, "material": {"diffuse": 0, "transmit": 1, "ior": 1.5}},
+                {"type": "sphere", "center": [-1, 0.5, -1], "radius": 0.5, "material": {"diffuse": 0, "transmit": 1, "ior": 1.5, "roughness": 0.001}},
+                {"type": "sphere", "center": [2, 0.5, -1], "radius": 0.5, "material": {"diffuse": 0, "reflect": 1, "roughness": 0.001}},
+                {"type": "sphere", "center": [-2, 0.5, -1], "radius": 0.5, "material": {"diffuse": 0.5, "coat": {"roughness": 0.001}}},
                 {"type": "triangle", "vertices": [[-3, 0, -3], [3, 0, -3], [0, 1e-7, -3.0000001]], "material": {"emission": 5, "emission_sides": "both"}}]})");
   const RenderResult r = renderPath(scene);
   EXPECT_EQ(r.rays.nonFiniteSamples, 0u);

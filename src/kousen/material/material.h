@@ -28,6 +28,17 @@ struct Material {
   // the constant k_r.
   bool conductor = false;
   Rgb eta{0.0f}, k{0.0f};
+  // A clear dielectric layer over the diffuse base (plastic, varnish): Fresnel reflection by
+  // its own ior and roughness; what it lets through reaches the base and comes back out
+  // through it. ior 0: no coat.
+  struct Coat {
+    float ior = 0, roughness = 0;
+  } coat;
+  bool coated() const { return coat.ior > 0; }
+  // Reflectance of the coat at cosine cosI on the outside.
+  float coatFresnel(float cosI) const {
+    return coated() ? fresnelDielectric(cosI, 1 / coat.ior) : 0;
+  }
   Rgb emission{0.0f};  // radiance emitted in every direction of its sides: an area light
   // Which side emits: the front is where the geometric normal points (outside a sphere, the
   // side a triangle's vertices run counter-clockwise on).

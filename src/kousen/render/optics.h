@@ -18,6 +18,17 @@ inline std::optional<Vec3> refract(const Vec3& D, const Vec3& N, float r) {
   return r * D + (w - std::sqrt(k2)) * N;
 }
 
+// Fresnel reflectance of unpolarized light at a smooth dielectric boundary; `r` = n1/n2 and
+// cosI the cosine on the incoming side. 1 under total internal reflection.
+inline float fresnelDielectric(float cosI, float r) {
+  const float sin2T = r * r * (1 - cosI * cosI);
+  if (sin2T >= 1) return 1;
+  const float cosT = std::sqrt(1 - sin2T);
+  const float rs = (r * cosI - cosT) / (r * cosI + cosT);
+  const float rp = (cosI - r * cosT) / (cosI + r * cosT);
+  return 0.5f * (rs * rs + rp * rp);
+}
+
 // Fresnel reflectance of a conductor with complex refractive index η + ik (per channel) for
 // unpolarized light arriving at cosine cosI, from vacuum: the exact formula (as in pbrt).
 inline float fresnelConductor(float cosI, float eta, float k) {

@@ -5,45 +5,40 @@
 #include <numbers>
 
 #include "kousen/geometry/spawn.h"
-#include "kousen/render/optics.h"
-#include "kousen/render/sampling.h"
 
 namespace kousen {
 
 namespace {
 
-constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 constexpr int kRouletteDepth = 3;
 
 float powerHeuristic(float f, float g) { return f * f / (f * f + g * g); }
-
-// Fresnel reflectance of unpolarized light at a smooth dielectric boundary; `r` = n1/n2 and
-// cosI the cosine on the incoming side. 1 under total internal reflection.
-float fresnelDielectric(float cosI, float r) {
-  const float sin2T = r * r * (1 - cosI * cosI);
-  if (sin2T >= 1) return 1;
-  const float cosT = std::sqrt(1 - sin2T);
-  const float rs = (r * cosI - cosT) / (r * cosI + cosT);
-  const float rp = (cosI - r * cosT) / (cosI + r * cosT);
-  return 0.5f * (rs * rs + rp * rp);
-}
 
 }  // namespace
 
 PathIntegrator::PathIntegrator(const Scene& scene, Strategy strategy)
     : scene_(scene), strategy_(strategy), emitters_(*scene.aggregate) {}
 
-Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Vec3& n, const Vec3& ng,
-                                const Rgb& kd, float diffuseChoice, Sampler& sampler,
-                                RayCounts& counts) const {
+Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Frame& frame, const Vec3& ng,
+                                const Bsdf& bsdf, Sampler& sampler, RayCounts& counts) const {
+  // The BSDF towards wi, and its |cos θ|: nothing where the shading and geometric normals
+  // disagree on which side wi is (light leaking through a bent shading normal).
+  Vec3 local;
+  auto scattered = [&](const Vec3& wi, float& cosine) {
+    local = frame.toLocal(wi);
+    if (local.z * dot(ng, wi) <= 0) return Rgb{0.0f};
+    cosine = std::abs(local.z);
+    return bsdf.f(local);
+  };
   Rgb sum{0.0f};
+  float cosine = 0;
   for (const auto& light : scene_.lights) {  // delta lights: only light sampling finds them
     const LightSample ls = light->sample(si.p);
-    const float cosine = dot(n, ls.wi);
-    if (cosine <= 0 || dot(ng, ls.wi) <= 0) continue;
+    const Rgb f = scattered(ls.wi, cosine);
+    if (maxComponent(f) <= 0) continue;
     ++counts.shadow;
     const Ray shadow = ls.atInfinity ? spawnRay(si, ls.wi) : spawnRayTo(si, ls.position);
-    if (!scene_.aggregate->occluded(shadow)) sum += kd * kInvPi * ls.intensity * cosine;
+    if (!scene_.aggregate->occluded(shadow)) sum += f * ls.intensity * cosine;
   }
   if (strategy_ == Strategy::kBsdfOnly) return sum;
   const float envChoice = environmentChoice();
@@ -65,15 +60,15 @@ Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Vec3& n, con
     wi = ls->wi, le = ls->radiance, pdf = (1 - envChoice) * ls->pdf, atInfinity = false;
     target = ls->p;
   }
-  const float cosine = dot(n, wi);
-  if (!(pdf > 0) || cosine <= 0 || dot(ng, wi) <= 0 || maxComponent(le) <= 0) return sum;
+  if (!(pdf > 0) || maxComponent(le) <= 0) return sum;
+  const Rgb f = scattered(wi, cosine);
+  if (maxComponent(f) <= 0) return sum;
   ++counts.shadow;
   Ray shadow = atInfinity ? spawnRay(si, wi) : spawnRayTo(si, target);
   if (!atInfinity) shadow.tMax = 1 - 1e-4f;  // stop short of the emitter itself
   if (scene_.aggregate->occluded(shadow)) return sum;
-  const float weight =
-      strategy_ == Strategy::kMis ? powerHeuristic(pdf, diffuseChoice * cosine * kInvPi) : 1;
-  return sum + kd * kInvPi * le * (cosine * weight / pdf);
+  const float weight = strategy_ == Strategy::kMis ? powerHeuristic(pdf, bsdf.pdf(local)) : 1;
+  return sum + f * le * (cosine * weight / pdf);
 }
 
 Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const {
@@ -110,55 +105,32 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
 
     const Vec3 d = normalize(ray.d);
     const Vec3 n = faceForward(si.ns, -d), ng = faceForward(si.ng, -d);
-    const Rgb kd = (Rgb{1.0f} - m.transparency) * m.diffuseAt(si.uv);
-    const Rgb kr = m.reflectAt(-dot(d, n));
-    const float wd = luminance(kd), wr = luminance(kr), wt = luminance(m.transmit),
-                wp = luminance(m.transparency);
-    const float total = wd + wr + wt + wp;
-    if (!(total > 0)) break;
-    if (wd > 0) radiance += beta * directLight(si, n, ng, kd, wd / total, sampler, counts);
+    const Frame frame = Frame::fromZ(n);
+    const Bsdf bsdf(m, si.uv, frame.toLocal(-d), dot(d, si.ng) < 0);
+    if (bsdf.empty()) break;
+    if (bsdf.hasNonDelta()) radiance += beta * directLight(si, frame, ng, bsdf, sampler, counts);
 
-    const float u = sampler.get1D() * total;
-    // Rough mirrors and dielectrics scatter into a Phong lobe about the ideal direction, as a
-    // normalized lobe (throughput k unchanged); a direction past the surface keeps the ideal.
-    auto glossy = [&](const Vec3& ideal, bool below) {
-      if (m.roughness <= 0) return ideal;
-      const Vec3 w = cosinePowerLobe(ideal, roughnessToExponent(m.roughness), sampler.get2D());
-      return (dot(w, ng) < 0) == below ? w : ideal;
-    };
-    Vec3 wi;
-    if (u < wd) {
-      wi = cosineHemisphere(n, sampler.get2D());
-      if (dot(wi, ng) <= 0) break;  // the shading normal leans past the surface
-      beta *= kd * (total / wd);    // f·cos/pdf = (kd/π)·cos / ((wd/total)·cos/π)
-      bsdfPdf = wd / total * dot(wi, n) * kInvPi;
-      delta = false;
-      ++counts.reflection;
-    } else if (u < wd + wr) {
-      wi = glossy(reflect(d, n), false);
-      beta *= kr * (total / wr);
-      delta = true;
-      ++counts.reflection;
-    } else if (u < wd + wr + wt) {
-      // Reflect or refract in proportion to the Fresnel terms: the choice cancels them.
-      const bool entering = dot(d, si.ng) < 0;
-      const float r = entering ? 1 / m.ior : m.ior;
-      const auto refracted = refract(d, n, r);
-      const float fr = refracted ? fresnelDielectric(-dot(d, n), r) : 1;
-      if (sampler.get1D() < fr) {
-        wi = glossy(reflect(d, n), false);
+    const float uLobe = sampler.get1D();
+    const Vec2 u = sampler.get2D();
+    const auto bs = bsdf.sample(uLobe, u, sampler.get1D());
+    if (!bs) break;
+    const Vec3 wi = frame.fromLocal(bs->wi);
+    // A scattered direction on the other side of the surface than its lobe meant: the shading
+    // normal leans past the geometry. (Delta lobes keep theirs, as the Whitted integrator does.)
+    if (!bs->delta && bs->wi.z * dot(wi, ng) <= 0) break;
+    beta *= bs->weight;
+    bsdfPdf = bs->pdf;
+    delta = bs->delta;
+    switch (bs->event) {
+      case BsdfSample::Event::kReflection:
         ++counts.reflection;
-      } else {
-        wi = glossy(normalize(*refracted), true);
+        break;
+      case BsdfSample::Event::kRefraction:
         ++counts.refraction;
-      }
-      beta *= m.transmit * (total / wt);
-      delta = true;
-    } else {
-      wi = d;
-      beta *= m.transparency * (total / wp);
-      delta = true;
-      ++counts.transparency;
+        break;
+      case BsdfSample::Event::kPassThrough:
+        ++counts.transparency;
+        break;
     }
     if (depth + 1 >= kRouletteDepth) {
       const float survive = std::min(1.0f, maxComponent(beta));

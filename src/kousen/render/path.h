@@ -1,22 +1,23 @@
 #pragma once
 
 #include "kousen/light/emitters.h"
+#include "kousen/material/bsdf.h"
+#include "kousen/math/frame.h"
 #include "kousen/render/integrator.h"
 #include "kousen/scene/scene.h"
 
 namespace kousen {
 
-// Unidirectional path tracing of the rendering equation. At every diffuse vertex the direct
-// light is estimated twice and the two combined by multiple importance sampling (Veach's power
-// heuristic): a point on an emitter chosen by power, and the direction the BSDF samples (whose
-// hit on an emitter is the second estimate). Point and directional lights, which no direction
-// can hit, are sampled at every diffuse vertex. Paths end by Russian roulette after three
-// bounces, or at max_depth.
+// Unidirectional path tracing of the rendering equation. At every vertex whose BSDF is not
+// purely specular the direct light is estimated twice and the two combined by multiple
+// importance sampling (Veach's power heuristic): a point on an emitter chosen by power, and the
+// direction the BSDF samples (whose hit on an emitter is the second estimate). Point and
+// directional lights, which no direction can hit, are sampled at every such vertex. Paths end by
+// Russian roulette after three bounces, or at max_depth.
 //
-// The material's lobes, each chosen with probability in proportion to its weight: Lambertian
-// diffuse (1 − τ)·k_d/π, a perfect mirror k_r, a smooth dielectric k_t (Fresnel reflection or
-// refraction by `ior`), and straight pass-through τ. `emission` is radiance from both sides.
-// Escaping paths see the environment map (light-sampled too, by MIS) or the constant
+// Scattering is the material's Bsdf (material/bsdf.h): Lambertian, mirror or conductor, smooth
+// or rough (GGX) dielectric, pass-through, and the coat. `emission` is radiance from the sides
+// it names. Escaping paths see the environment map (light-sampled too, by MIS) or the constant
 // background; `ambient` and the Phong highlight are Whitted-only and ignored here.
 class PathIntegrator final : public Integrator {
  public:
@@ -30,10 +31,9 @@ class PathIntegrator final : public Integrator {
   size_t emitterCount() const { return emitters_.size(); }
 
  private:
-  // Direct light at a diffuse vertex with albedo `kd` (BSDF kd/π) whose diffuse lobe is chosen
-  // with probability `diffuseChoice`.
-  Rgb directLight(const SurfaceInteraction& si, const Vec3& n, const Vec3& ng, const Rgb& kd,
-                  float diffuseChoice, Sampler& sampler, RayCounts& counts) const;
+  // Direct light scattered by `bsdf` at si towards the path (ng faces the path's side).
+  Rgb directLight(const SurfaceInteraction& si, const Frame& frame, const Vec3& ng,
+                  const Bsdf& bsdf, Sampler& sampler, RayCounts& counts) const;
 
   // How often light sampling picks the environment rather than an emitter.
   float environmentChoice() const {

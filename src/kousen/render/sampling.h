@@ -5,18 +5,15 @@
 #include <cmath>
 #include <numbers>
 
-#include "kousen/math/vec.h"
+#include "kousen/math/frame.h"
 
 namespace kousen {
 
-// The direction with polar angle θ (cos θ given) and azimuth φ about the unit axis `a`, in an
-// orthonormal basis built without branches on a's direction (Duff et al. 2017).
+// The direction with polar angle θ (cos θ given) and azimuth φ about the unit axis `a`.
 inline Vec3 aboutAxis(const Vec3& a, float cosTheta, float phi) {
   const float sinTheta = std::sqrt(std::max(0.0f, 1 - cosTheta * cosTheta));
-  const float sign = std::copysign(1.0f, a.z), p = -1 / (sign + a.z), q = a.x * a.y * p;
-  const Vec3 t{1 + sign * a.x * a.x * p, sign * q, -sign * a.x};
-  const Vec3 s{q, sign + a.y * a.y * p, -a.y};
-  return normalize(t * (sinTheta * std::cos(phi)) + s * (sinTheta * std::sin(phi)) + a * cosTheta);
+  return normalize(
+      Frame::fromZ(a).fromLocal({sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta}));
 }
 
 // Cosine-weighted over the hemisphere about n: pdf cos θ / π.

@@ -47,6 +47,10 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
   // Ambient + Σ over lights of visibility · I · (k_d (N·L) + k_s (R·V)^n), Phong's R = reflect(−L).
   Rgb diffuse{0.0f}, specular{0.0f};
   const Rgb kd = m.diffuseAt(si.uv);
+  // Under a coat the diffuse base sees only what the coat lets in, and sends out only what it
+  // lets out: the path tracer's (1 − F(θo))(1 − F(θi)).
+  const float coatOut = 1 - m.coatFresnel(dot(n, toEye));
+  auto base = [&](float cosine) { return kd * (cosine * coatOut * (1 - m.coatFresnel(cosine))); };
   const Vec3 ng = faceForward(si.ng, toEye);
   for (const auto& light : scene_.lights) {
     const LightSample ls = light->sample(si.p);
@@ -56,7 +60,7 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
     const Rgb visible = transmittance(shadowRay, ls.atInfinity ? nullptr : &ls.position, counts);
     if (maxComponent(visible) <= 0) continue;
     const Rgb incident = ls.intensity * visible;
-    diffuse += kd * incident * cosine;
+    diffuse += base(cosine) * incident;
     const float rv = dot(reflect(-ls.wi, n), toEye);
     if (rv > 0 && maxComponent(m.specular) > 0)
       specular += m.specular * incident * std::pow(rv, m.shininess);
@@ -71,7 +75,7 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
       Ray shadowRay = spawnRayTo(si, ls->p);
       shadowRay.tMax = 1 - 1e-4f;  // stop short of the emitter itself
       const Rgb incident = ls->radiance / ls->pdf * transmittance(shadowRay, &ls->p, counts);
-      diffuse += kd * incident * cosine;
+      diffuse += base(cosine) * incident;
       const float rv = dot(reflect(-ls->wi, n), toEye);
       if (rv > 0 && maxComponent(m.specular) > 0)
         specular += m.specular * incident * std::pow(rv, m.shininess);
@@ -111,22 +115,24 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
   // (Cook's glossy reflection and blurry refraction); a direction that would cross to the
   // wrong side of the surface keeps the ideal one.
   const Vec3 ng = faceForward(si.ng, toEye);
-  auto blur = [&](const Vec3& ideal, bool below) {
-    if (m.roughness <= 0) return ideal;
-    const Vec3 w = cosinePowerLobe(ideal, roughnessToExponent(m.roughness), sampler.get2D());
+  auto blur = [&](const Vec3& ideal, bool below, float roughness) {
+    if (roughness <= 0) return ideal;
+    const Vec3 w = cosinePowerLobe(ideal, roughnessToExponent(roughness), sampler.get2D());
     return (dot(w, ng) < 0) == below ? w : ideal;
   };
   if (const Rgb kr = m.reflectAt(-dot(d, n)); maxComponent(kr) > 0)
-    branch(kr, blur(reflect(d, n), false), counts.reflection);
+    branch(kr, blur(reflect(d, n), false, m.roughness), counts.reflection);
+  if (const float fc = m.coatFresnel(-dot(d, n)); fc > 0)
+    branch(Rgb{fc}, blur(reflect(d, n), false, m.coat.roughness), counts.reflection);
   branch(m.transparency, d, counts.transparency);  // the view ray's extension, unbent
   if (maxComponent(m.transmit) > 0) {
     // Which medium the ray is in follows from the geometric normal's side.
     const bool entering = dot(d, si.ng) < 0;
     const float r = entering ? 1 / m.ior : m.ior;
     if (auto d2 = refract(d, n, r))
-      branch(m.transmit, blur(normalize(*d2), true), counts.refraction);
+      branch(m.transmit, blur(normalize(*d2), true, m.roughness), counts.refraction);
     else
-      branch(m.transmit, blur(reflect(d, n), false),
+      branch(m.transmit, blur(reflect(d, n), false, m.roughness),
              counts.reflection);  // total internal reflection
   }
   return colour;

@@ -176,7 +176,7 @@ class Loader {
   std::unique_ptr<Material> readMaterial(const JsonNode& n) {
     n.allowKeys({"type", "ambient", "diffuse", "specular", "shininess", "reflect", "transmit",
                  "transparency", "ior", "roughness", "emission", "emission_sides", "texture", "eta",
-                 "k"});
+                 "k", "coat"});
     if (auto t = n.find("type"); t && t->string() != "phong")
       t->fail(fmt::format("unknown material type '{}'; available: phong", t->string()));
     auto m = std::make_unique<Material>();
@@ -198,6 +198,11 @@ class Loader {
       m->conductor = true;
       m->eta = n["eta"].colour(), m->k = n["k"].colour();
       if (!(std::min({m->eta.x, m->eta.y, m->eta.z}) > 0)) n["eta"].fail("must be > 0");
+    }
+    if (auto v = n.find("coat")) {
+      v->allowKeys({"ior", "roughness"});
+      m->coat.ior = v->has("ior") ? (*v)["ior"].numberInRange(1, 1e6f) : 1.5f;
+      if (auto r = v->find("roughness")) m->coat.roughness = r->numberInRange(0, 1);
     }
     if (auto v = n.find("emission")) m->emission = v->colour();
     if (auto v = n.find("emission_sides")) {
