@@ -1,6 +1,6 @@
 #include "kousen/render/sampler.h"
 
-#include <bit>
+#include <array>
 
 #include "kousen/math/hash.h"
 
@@ -9,49 +9,68 @@ namespace kousen {
 namespace {
 
 uint32_t reverseBits(uint32_t x) {
-  x = (x << 16) | (x >> 16);
-  x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
+  x = __builtin_bswap32(x);
   x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
   x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
   return ((x & 0x55555555u) << 1) | ((x & 0xaaaaaaaau) >> 1);
 }
+
+// Owen scrambling in the bit-reversed domain, where a bit's flip may depend only on the bits
+// below it: adding the seed and xor-ing in products with even constants carry information
+// only upwards (Laine and Karras' construction).
+uint32_t scrambleReversed(uint32_t x, uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return x;
+}
+
+// The second Sobol dimension is linear over GF(2) in the index bits, with direction numbers
+// (primitive polynomial x + 1) v0 = 1/2, v_k = v_{k−1} ⊕ v_{k−1}/2 (Pascal's triangle mod 2):
+// tabulated per index byte, four lookups instead of a loop over 32 bits.
+constexpr auto kSobol1 = [] {
+  std::array<std::array<uint32_t, 256>, 4> table{};
+  uint32_t v[32];
+  v[0] = 1u << 31;
+  for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+  for (int b = 0; b < 4; ++b)
+    for (uint32_t x = 0; x < 256; ++x)
+      for (int j = 0; j < 8; ++j)
+        if (x >> j & 1) table[b][x] ^= v[8 * b + j];
+  return table;
+}();
 
 }  // namespace
 
 uint32_t sobol0(uint32_t index) { return reverseBits(index); }
 
 uint32_t sobol1(uint32_t index) {
-  // Direction numbers of the second dimension (primitive polynomial x + 1): v0 = 1/2 and
-  // v_k = v_{k−1} ⊕ v_{k−1}/2, i.e. the rows of Pascal's triangle mod 2.
-  uint32_t result = 0, v = 1u << 31;
-  for (; index; index >>= 1, v ^= v >> 1)
-    if (index & 1) result ^= v;
-  return result;
+  return kSobol1[0][index & 0xff] ^ kSobol1[1][index >> 8 & 0xff] ^ kSobol1[2][index >> 16 & 0xff] ^
+         kSobol1[3][index >> 24];
 }
 
 uint32_t owenScramble(uint32_t bits, uint32_t seed) {
-  // On the reversed bits, a bit's flip may depend only on the bits below it: adding the seed
-  // and xor-ing in products with even constants carry information only upwards (Laine and
-  // Karras' construction).
-  uint32_t x = reverseBits(bits);
-  x += seed;
-  x ^= x * 0x6c50b47cu;
-  x ^= x * 0xb82f1e52u;
-  x ^= x * 0xc7afe638u;
-  x ^= x * 0x8d22f6e6u;
-  return reverseBits(x);
+  return reverseBits(scrambleReversed(reverseBits(bits), seed));
 }
 
+// Shuffles the order of the pixel's samples for one pair: an Owen scramble of the index is a
+// permutation that keeps every power-of-two prefix a power-of-two block.
+uint32_t Sampler::sobolIndex(uint64_t h) const { return owenScramble(index_, uint32_t(h)); }
+
+// Each coordinate is scrambled on its own (sobol0 is the reversed index, so its scramble
+// needs no reversal in); 24 bits keep the largest value below 1 after rounding to float.
 Vec2 Sampler::get2D() {
   const uint64_t h = hashCombine(seed_, pair_++);
-  // Shuffle the order of the pixel's samples for this pair (an Owen scramble of the index is a
-  // permutation that keeps every power-of-two prefix a power-of-two block), then scramble the
-  // two coordinates.
-  const uint32_t i = owenScramble(index_, uint32_t(h));
-  const uint32_t x = owenScramble(sobol0(i), uint32_t(h >> 32));
-  const uint32_t y = owenScramble(sobol1(i), uint32_t(mix64(h)));
-  // 24 bits: the largest value is below 1 after rounding to float.
-  return {float(x >> 8) * 0x1.0p-24f, float(y >> 8) * 0x1.0p-24f};
+  const uint32_t i = sobolIndex(h);
+  return {toUnit(reverseBits(scrambleReversed(i, uint32_t(h >> 32)))),
+          toUnit(owenScramble(sobol1(i), uint32_t(mix64(h))))};
+}
+
+float Sampler::get1D() {
+  const uint64_t h = hashCombine(seed_, pair_++);
+  return toUnit(reverseBits(scrambleReversed(sobolIndex(h), uint32_t(h >> 32))));
 }
 
 }  // namespace kousen

@@ -18,13 +18,16 @@ class Sampler {
  public:
   Sampler(uint64_t pixelSeed, uint32_t sampleIndex) : seed_(pixelSeed), index_(sampleIndex) {}
 
-  float get1D() { return get2D().x; }  // a pair of its own: stratified in one dimension
+  float get1D();  // the first of a pair of its own: stratified in one dimension
   Vec2 get2D();
 
  private:
   uint64_t seed_;
   uint32_t index_;
   uint32_t pair_ = 0;
+
+  uint32_t sobolIndex(uint64_t h) const;
+  static float toUnit(uint32_t bits) { return float(bits >> 8) * 0x1.0p-24f; }
 };
 
 // Owen scrambling of a 32-bit fraction: flips of each bit that depend only on the bits above
