@@ -15,6 +15,7 @@ add_library(kousen_core
   kousen/accel/ray_batch.cpp
   kousen/camera/camera.cpp
   kousen/light/light.cpp
+  kousen/light/spherical_triangle.cpp
   kousen/material/bsdf.cpp
   kousen/material/texture.cpp
   kousen/light/emitters.cpp

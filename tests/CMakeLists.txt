@@ -13,6 +13,7 @@ add_executable(kousen_tests
   test_sampler.cpp
   test_sampling.cpp
   test_bsdf.cpp
+  test_spherical_triangle.cpp
   test_filter.cpp
   test_texture.cpp
   test_environment.cpp

@@ -25,6 +25,9 @@ class MeshShape final : public Shape {
   AreaSample sampleArea(uint32_t part, const Vec2& u) const override {
     return sampleTriangle(*mesh_, part, u);
   }
+  std::optional<std::array<Vec3, 3>> triangle(uint32_t part) const override {
+    return triangleVertices(*mesh_, part);
+  }
 
   const TriangleMesh& mesh() const { return *mesh_; }
   // Triangles left out of the tree because they have no area (they can never be hit).

@@ -3,6 +3,7 @@
 // normal there. The first two are `intersect` (cheap, called for every candidate); the third is
 // `surface` (called once, for the nearest hit only).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 
@@ -52,6 +53,11 @@ class Shape {
   // normal and the part's area. Shapes that cannot be sampled have no parts.
   virtual uint32_t sampledParts() const { return 0; }
   virtual AreaSample sampleArea(uint32_t /*part*/, const Vec2& /*u*/) const { return {}; }
+  // The vertices of part `part` when it is a flat triangle (which light sampling can then
+  // sample by solid angle).
+  virtual std::optional<std::array<Vec3, 3>> triangle(uint32_t /*part*/) const {
+    return std::nullopt;
+  }
 };
 
 }  // namespace kousen

@@ -59,6 +59,11 @@ inline std::optional<ShapeHit> intersectTriangle(const Ray& ray, const Vec3& p0,
 // Point, error bound, normals and uv of a hit on triangle `index` of `mesh`.
 SurfaceInteraction triangleSurface(const TriangleMesh& mesh, uint32_t index, const ShapeHit& hit);
 
+inline std::array<Vec3, 3> triangleVertices(const TriangleMesh& mesh, uint32_t index) {
+  const uint32_t* idx = &mesh.indices[3 * size_t(index)];
+  return {mesh.positions[idx[0]], mesh.positions[idx[1]], mesh.positions[idx[2]]};
+}
+
 // A point of triangle `index` uniformly by area (the square-root warp of u), normal V1 × V2.
 AreaSample sampleTriangle(const TriangleMesh& mesh, uint32_t index, const Vec2& u);
 
@@ -77,6 +82,9 @@ class Triangle final : public Shape {
   uint32_t sampledParts() const override { return 1; }
   AreaSample sampleArea(uint32_t, const Vec2& u) const override {
     return sampleTriangle(*mesh_, index_, u);
+  }
+  std::optional<std::array<Vec3, 3>> triangle(uint32_t) const override {
+    return triangleVertices(*mesh_, index_);
   }
 
  private:

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kousen/light/spherical_triangle.h"
+
 namespace kousen {
 
 Emitters::Emitters(const Aggregate& aggregate) {
@@ -15,7 +17,7 @@ Emitters::Emitters(const Aggregate& aggregate) {
       const float area = p->shape->sampleArea(k, {0.5f, 0.5f}).area;
       if (!(area > 0) || !std::isfinite(area)) continue;  // a degenerate triangle emits nothing
       index_[p][k] = uint32_t(emitters_.size());
-      emitters_.push_back({p, k, m, area});
+      emitters_.push_back({p, k, m, area, p->shape->triangle(k)});
       total += double(luminance(m->emission)) * area;
       cdf_.push_back(float(total));
     }
@@ -24,12 +26,44 @@ Emitters::Emitters(const Aggregate& aggregate) {
   if (!cdf_.empty()) cdf_.back() = 1;
 }
 
+double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
+                                   std::array<Vec3, 3>* directions) {
+  // Below about half a steradian, area sampling's density varies little over the triangle and
+  // costs less (measured: a quad light 0.3 above a plane, 5x lower variance by solid angle; the
+  // Cornell box's light, 0.05-0.5 sr from most of the box, no gain for 20% more time); near a
+  // hemisphere the spherical construction loses precision.
+  constexpr double kMin = 0.5, kMax = 6.2;
+  if (!em.triangle) return 0;
+  std::array<Vec3, 3> w;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 d = (*em.triangle)[k] - from;
+    const float len = length(d);
+    if (!(len > 0)) return 0;
+    w[k] = d / len;
+  }
+  const double omega = sphericalTriangleArea(w[0], w[1], w[2]);
+  if (!(omega >= kMin && omega <= kMax)) return 0;
+  if (directions) *directions = w;
+  return omega;
+}
+
 std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, float uChoice,
                                                  const Vec2& uArea) const {
   if (emitters_.empty()) return std::nullopt;
   const uint32_t e = uint32_t(std::min<size_t>(
       size_t(std::upper_bound(cdf_.begin(), cdf_.end(), uChoice) - cdf_.begin()), cdf_.size() - 1));
   const Emitter& em = emitters_[e];
+  std::array<Vec3, 3> corners;
+  if (const double omega = sampledSolidAngle(em, from, &corners); omega > 0) {
+    const auto w = sampleSphericalTriangle(corners[0], corners[1], corners[2], omega, uArea);
+    if (!w) return std::nullopt;
+    const auto& [v0, v1, v2] = *em.triangle;
+    const Vec3 n = normalize(cross(v1 - v0, v2 - v0));
+    const float t = dot(v0 - from, n) / dot(*w, n);
+    const Rgb radiance = em.material->emitted(n, -*w);
+    if (!(t > 0) || !std::isfinite(t) || maxComponent(radiance) <= 0) return std::nullopt;
+    return Sample{from + *w * t, *w, t * t, radiance, float(choice(e) / omega)};
+  }
   const AreaSample a = em.primitive->shape->sampleArea(em.part, uArea);
   Vec3 wi = a.p - from;
   const float dist2 = dot(wi, wi);
@@ -48,6 +82,8 @@ float Emitters::pdf(const Primitive* primitive, uint32_t part, const Vec3& from,
   const auto jt = it->second.find(part);
   if (jt == it->second.end()) return 0;
   const uint32_t e = jt->second;
+  if (const double omega = sampledSolidAngle(emitters_[e], from); omega > 0)
+    return float(choice(e) / omega);
   const Vec3 w = hit.p - from;
   const float dist2 = dot(w, w);
   const float cosL = std::abs(dot(hit.ng, w)) / std::sqrt(dist2);

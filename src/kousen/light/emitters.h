@@ -12,7 +12,8 @@ namespace kousen {
 // The scene's emissive surfaces, for light sampling: each emissive part of each primitive (a
 // mesh's triangles one by one) is an emitter, chosen in proportion to its area × the luminance
 // of its emission. Both integrators draw from it: the path tracer for next-event estimation,
-// the Whitted integrator for soft shadows.
+// the Whitted integrator for soft shadows. A triangle that looks large from the receiver is
+// sampled uniformly in its solid angle, any other emitter uniformly by area.
 class Emitters {
  public:
   explicit Emitters(const Aggregate& aggregate);
@@ -40,7 +41,12 @@ class Emitters {
     uint32_t part;
     const Material* material;
     float area;
+    std::optional<std::array<Vec3, 3>> triangle;
   };
+  // The solid angle of a triangle emitter from `from` when it is to be sampled by solid angle;
+  // 0 when by area.
+  static double sampledSolidAngle(const Emitter& em, const Vec3& from,
+                                  std::array<Vec3, 3>* directions = nullptr);
   float choice(uint32_t e) const { return cdf_[e] - (e ? cdf_[e - 1] : 0); }
 
   std::vector<Emitter> emitters_;
