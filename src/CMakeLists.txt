@@ -7,6 +7,7 @@ add_library(kousen_core
   kousen/geometry/mesh_shape.cpp
   kousen/geometry/instance.cpp
   kousen/geometry/sphere_mesh.cpp
+  kousen/math/animated_transform.cpp
   kousen/math/polynomial.cpp
   kousen/accel/linear.cpp
   kousen/accel/bvh_tree.cpp
@@ -32,7 +33,6 @@ add_library(kousen_core
   kousen/render/whitted.cpp
   kousen/render/path.cpp
   kousen/render/aov.cpp
-  kousen/render/pixel_sampler.cpp
   kousen/render/sampler.cpp
   kousen/render/filter.cpp
   kousen/render/renderer.cpp
@@ -46,7 +46,7 @@ add_library(kousen_core
 target_include_directories(kousen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kousen_core
   PUBLIC nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG)
+  PRIVATE TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG JPEG::JPEG)
 if(KOUSEN_SANITIZE MATCHES "thread")
   target_compile_definitions(kousen_core PRIVATE KOUSEN_PARALLEL_STD_THREADS)
 endif()

@@ -9,7 +9,7 @@ add_executable(kousen_tests
   test_motion_blur.cpp
   test_optics.cpp
   test_transform.cpp
-  test_pixel_sampler.cpp
+  test_animated_transform.cpp
   test_sampler.cpp
   test_sampling.cpp
   test_bsdf.cpp
@@ -32,7 +32,7 @@ add_executable(kousen_tests
   test_ray_batch.cpp
   test_fuzz_regressions.cpp
 )
-target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
+target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt JPEG::JPEG)
 target_compile_definitions(kousen_tests PRIVATE
   KOUSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KOUSEN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "kousen/render/filter.h"
-#include "kousen/render/pixel_sampler.h"
+#include "kousen/render/sampler.h"
 #include "test_util.h"
 
 namespace kousen {
@@ -32,7 +32,7 @@ TEST(PixelFilter, SamplesReproduceTheFiltersMoments) {
     double w = 0, wx = 0, wx2 = 0, wy2 = 0;
     const uint32_t n = 1 << 16;
     for (uint32_t i = 0; i < n; ++i) {
-      const PixelFilter::Sample s = f.sample(pixelSample(i, n, 3));
+      const PixelFilter::Sample s = f.sample(Sampler(3, i).get2D());
       ASSERT_LE(std::abs(s.offset.x), radius);
       ASSERT_LE(std::abs(s.offset.y), radius);
       w += s.weight;
@@ -64,8 +64,7 @@ TEST(PixelFilter, NonNegativeFiltersKeepAFlatImageExactAndMitchellHasNegativeLob
   const PixelFilter mitchell(Kind::kMitchell, 2);
   EXPECT_LT(mitchell.evaluate1D(1.5f), 0);
   int negative = 0;
-  for (uint32_t i = 0; i < 4096; ++i)
-    negative += mitchell.sample(pixelSample(i, 4096, 1)).weight < 0;
+  for (uint32_t i = 0; i < 4096; ++i) negative += mitchell.sample(Sampler(1, i).get2D()).weight < 0;
   EXPECT_GT(negative, 0);
 }
 

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
+#include <jpeglib.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "kousen/image/compare.h"
 #include "kousen/image/image_io.h"
@@ -68,6 +71,69 @@ TEST(ImageIo, DataEncodingIsLinear) {
   writeImage(img, tempPath("kousen-data.png"), Encoding::kData);
   const Image back = readImage(tempPath("kousen-data.png"));
   EXPECT_EQ(encodeSrgb8(back.at(0, 0).x), 128);  // stored byte was round(0.5 · 255)
+}
+
+// A 16 × 8 JPEG of two flat 8 × 8 blocks (red-ish left, blue-ish right), 4:4:4 at quality 100,
+// written with libjpeg itself: flat blocks come back within a step or two of their values.
+void writeTwoBlockJpeg(const fs::path& path, const uint8_t left[3], const uint8_t right[3]) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  jpeg_compress_struct cinfo;
+  jpeg_error_mgr error;
+  cinfo.err = jpeg_std_error(&error);
+  jpeg_create_compress(&cinfo);
+  jpeg_stdio_dest(&cinfo, f);
+  cinfo.image_width = 16, cinfo.image_height = 8, cinfo.input_components = 3;
+  cinfo.in_color_space = JCS_RGB;
+  jpeg_set_defaults(&cinfo);
+  jpeg_set_quality(&cinfo, 100, TRUE);
+  for (int c = 0; c < 3; ++c)
+    cinfo.comp_info[c].h_samp_factor = cinfo.comp_info[c].v_samp_factor = 1;
+  jpeg_start_compress(&cinfo, TRUE);
+  std::vector<uint8_t> row(16 * 3);
+  for (int x = 0; x < 16; ++x)
+    for (int c = 0; c < 3; ++c) row[3 * x + c] = x < 8 ? left[c] : right[c];
+  while (cinfo.next_scanline < 8) {
+    JSAMPROW rows[1] = {row.data()};
+    jpeg_write_scanlines(&cinfo, rows, 1);
+  }
+  jpeg_finish_compress(&cinfo);
+  jpeg_destroy_compress(&cinfo);
+  std::fclose(f);
+}
+
+TEST(ImageIo, JpegIsDecodedFromSrgb) {
+  const uint8_t left[3] = {200, 40, 10}, right[3] = {20, 90, 230};
+  const fs::path path = tempPath("kousen-two-blocks.jpg");
+  writeTwoBlockJpeg(path, left, right);
+  const Image img = readImage(path);
+  ASSERT_EQ(img.width, 16);
+  ASSERT_EQ(img.height, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const uint8_t v = x < 8 ? left[c] : right[c];
+        EXPECT_NEAR(img.at(x, y)[c], decodeSrgb8(v), decodeSrgb8(v + 2) - decodeSrgb8(v))
+            << x << ", " << y << ", channel " << c;
+      }
+  // Cut short, or not a JPEG at all: an input error naming the file.
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  for (const std::string& broken :
+       {bytes.substr(0, bytes.size() / 3), bytes.substr(0, bytes.size() - 20),
+        std::string("not a jpeg")}) {
+    const fs::path bad = tempPath("kousen-broken.jpeg");
+    std::ofstream(bad, std::ios::binary) << broken;
+    try {
+      readImage(bad);
+      ADD_FAILURE() << "a broken JPEG was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("kousen-broken.jpeg"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ImageIo, UnknownExtensionIsAnInputError) {

@@ -177,6 +177,27 @@ TEST(SoftShadows, SphericalAreaLightGivesTheAnalyticIrradiance) {
   EXPECT_NEAR(sum / double(img.pixels.size()), expected, 0.02 * expected);
 }
 
+// The furnace for the distributed integrator: inside a closed sphere whose wall emits L_e
+// (inwards) and reflects with k_d = a, every point sees the wall's own emission plus one
+// diffuse bounce of the area light that is all the rest of the wall — the lecture's k_d (N·L)
+// integrated over the hemisphere of radiance L_e, π·a·L_e. (The Whitted integrator follows
+// no further diffuse bounces.)
+TEST(SoftShadows, FurnaceGivesEmissionPlusOneDiffuseBounce) {
+  for (float a : {0.0f, 0.3f, 0.8f}) {
+    const Scene scene = test::sceneFromJson(fmt::format(R"({{
+      "camera": {{"eye": [0.1, -0.2, 0.05], "view": [0, 0, 1], "fov": 90}},
+      "image": {{"width": 8, "height": 8, "spp": 64}},
+      "objects": [{{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+                    "material": {{"diffuse": {0}, "emission": 0.5, "emission_sides": "back"}}}}]}})",
+                                                        a));
+    double sum = 0;
+    const Image img = test::renderWhitted(scene).image;
+    for (const Rgb& p : img.pixels) sum += p.x;
+    const double expected = 0.5 * (1 + std::numbers::pi * a);
+    EXPECT_NEAR(sum / double(img.pixels.size()), expected, 0.01 * expected) << "albedo " << a;
+  }
+}
+
 // A ball between a light and the floor, seen from above. A point light casts a hard shadow:
 // only pixels on its outline are partly dark. A quad light of the same place casts an umbra
 // and a penumbra several pixels wide: many more pixels lie between dark and lit.

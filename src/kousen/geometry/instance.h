@@ -1,6 +1,9 @@
 #pragma once
 
+#include <optional>
+
 #include "kousen/geometry/shape.h"
+#include "kousen/math/animated_transform.h"
 #include "kousen/math/transform.h"
 
 namespace kousen {
@@ -8,10 +11,13 @@ namespace kousen {
 // A shape placed again under a transform, without copying it: rays go to the shape's own space
 // (its BVH is shared by every placement), hits come back to the scene's. The ray parameter t is
 // the same in both spaces because the direction is transformed with the ray, not normalized.
-// The placed shape must outlive the instance (the scene owns both).
+// The placed shape must outlive the instance (the scene owns both). A moving instance has a
+// transform at shutter open and one at close: each ray sees the placement of its time, and the
+// box in the BVH is the one swept over the shutter.
 class Instance final : public Shape {
  public:
   Instance(const Shape& shape, const Transform& toWorld);
+  Instance(const Shape& shape, const AnimatedTransform& toWorld);
 
   std::optional<ShapeHit> intersect(const Ray& ray) const override {
     return shape_.intersect(toLocal(ray));
@@ -21,12 +27,17 @@ class Instance final : public Shape {
   Bounds3 bounds() const override { return bounds_; }
 
  private:
+  Transform toWorldAt(float time) const { return motion_ ? motion_->at(time) : toWorld_; }
   Ray toLocal(const Ray& r) const {
-    return {toLocal_.point(r.o), toLocal_.vector(r.d), r.tMax, r.time};
+    const Transform toLocal = motion_ ? motion_->at(r.time).inverse() : toLocal_;
+    return {toLocal.point(r.o), toLocal.vector(r.d), r.tMax, r.time};
   }
+  // Extends bounds_ by the shape's box under `toWorld`, widened by its rounding and `pad`.
+  void extendBounds(const Transform& toWorld, float pad);
 
   const Shape& shape_;
   Transform toWorld_, toLocal_;
+  std::optional<AnimatedTransform> motion_;
   Bounds3 bounds_;
 };
 

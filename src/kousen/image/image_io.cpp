@@ -6,11 +6,14 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <fmt/format.h>
+#include <jerror.h>  // after jpeglib.h, which it needs
+#include <jpeglib.h>
 #include <png.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -253,6 +256,68 @@ Image readHdr(const std::filesystem::path& path) {
   return image;
 }
 
+// JPEG codes a flat 8×8 block of three channels in a few bits, so its ratio can be far above
+// deflate's; this bound only refuses headers no real file could back.
+constexpr uint64_t kJpegMaxRatio = 4096;
+
+// libjpeg reports fatal errors through error_exit, which must not return: keep the message and
+// jump back to the reader, which turns it into an exception.
+struct JpegError {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX];
+  bool truncated = false;
+};
+[[noreturn]] void jpegErrorExit(j_common_ptr cinfo) {
+  auto* error = reinterpret_cast<JpegError*>(cinfo->err);
+  (*cinfo->err->format_message)(cinfo, error->message);
+  std::longjmp(error->jump, 1);
+}
+
+Image readJpeg(const std::filesystem::path& path) {
+  FilePtr f = openFile(path, "rb");
+  jpeg_decompress_struct cinfo;
+  JpegError error;
+  cinfo.err = jpeg_std_error(&error.manager);
+  error.manager.error_exit = jpegErrorExit;
+  // Warnings (stray bytes between markers and the like) are let pass, but a file that ends
+  // early would come back with its missing part grey: that is refused after decoding.
+  error.manager.emit_message = [](j_common_ptr c, int level) {
+    if (level < 0 && c->err->msg_code == JWRN_JPEG_EOF)
+      reinterpret_cast<JpegError*>(c->err)->truncated = true;
+  };
+  jpeg_create_decompress(&cinfo);
+  struct Guard {
+    jpeg_decompress_struct* cinfo;
+    ~Guard() { jpeg_destroy_decompress(cinfo); }
+  } guard{&cinfo};
+  Image image;
+  std::vector<uint8_t> row;
+  if (setjmp(error.jump))
+    throw InputError(fmt::format("{}: not a readable JPEG: {}", path.string(), error.message));
+  jpeg_stdio_src(&cinfo, f.get());
+  jpeg_read_header(&cinfo, TRUE);
+  cinfo.out_color_space = JCS_RGB;
+  checkDecodedSize(path, cinfo.image_width, cinfo.image_height,
+                   uint64_t(cinfo.image_width) * cinfo.image_height * 3, kJpegMaxRatio);
+  jpeg_start_decompress(&cinfo);
+  image = Image(int(cinfo.output_width), int(cinfo.output_height));
+  row.resize(size_t(cinfo.output_width) * cinfo.output_components);
+  while (cinfo.output_scanline < cinfo.output_height) {
+    JSAMPROW rows[1] = {row.data()};
+    const int y = int(cinfo.output_scanline);
+    jpeg_read_scanlines(&cinfo, rows, 1);
+    for (int x = 0; x < image.width; ++x)
+      image.at(x, y) = {decodeSrgb8(row[3 * x]), decodeSrgb8(row[3 * x + 1]),
+                        decodeSrgb8(row[3 * x + 2])};
+  }
+  jpeg_finish_decompress(&cinfo);
+  if (error.truncated)
+    throw InputError(
+        fmt::format("{}: not a readable JPEG: the file ends before the image does", path.string()));
+  return image;
+}
+
 std::string lowerExtension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -305,7 +370,10 @@ void writeImage(const Image& image, const std::filesystem::path& path, Encoding 
 
 Image readImage(const std::filesystem::path& path) {
   checkReadableFile(path, "image");
-  if (lowerExtension(path) == ".hdr") return readHdr(path);  // read only: never written
+  // Read only, never written:
+  const std::string ext = lowerExtension(path);
+  if (ext == ".hdr") return readHdr(path);
+  if (ext == ".jpg" || ext == ".jpeg") return readJpeg(path);
   switch (imageFormatFor(path)) {
     case ImageFormat::kPng:
       return readPng(path);

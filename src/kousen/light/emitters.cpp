@@ -34,6 +34,12 @@ double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
   // hemisphere the spherical construction loses precision.
   constexpr double kMin = 0.5, kMax = 6.2;
   if (!em.triangle) return 0;
+  // Every point of the triangle is at least its plane's distance h away, so Ω ≤ area / h²:
+  // most receivers are decided without the spherical computation.
+  const auto& v = *em.triangle;
+  const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
+  const float h = std::abs(dot(v[0] - from, n)) / length(n);
+  if (double(em.area) < kMin * double(h) * double(h)) return 0;
   std::array<Vec3, 3> w;
   for (int k = 0; k < 3; ++k) {
     const Vec3 d = (*em.triangle)[k] - from;
@@ -47,11 +53,20 @@ double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
   return omega;
 }
 
-std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, float uChoice,
-                                                 const Vec2& uArea) const {
+std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, const Vec2& u,
+                                                 float uChoice) const {
   if (emitters_.empty()) return std::nullopt;
+  // 24-bit uniform values keep at least 18 bits after rescaling to one of 64 equal shares.
+  constexpr size_t kReuseUpTo = 64;
+  const bool reuse = emitters_.size() <= kReuseUpTo;
+  const float x = reuse ? u.x : uChoice;
   const uint32_t e = uint32_t(std::min<size_t>(
-      size_t(std::upper_bound(cdf_.begin(), cdf_.end(), uChoice) - cdf_.begin()), cdf_.size() - 1));
+      size_t(std::upper_bound(cdf_.begin(), cdf_.end(), x) - cdf_.begin()), cdf_.size() - 1));
+  Vec2 uArea = u;
+  if (reuse) {
+    const float lo = e ? cdf_[e - 1] : 0;
+    uArea.x = std::clamp((x - lo) / choice(e), 0.0f, 0.99999994f);
+  }
   const Emitter& em = emitters_[e];
   std::array<Vec3, 3> corners;
   if (const double omega = sampledSolidAngle(em, from, &corners); omega > 0) {

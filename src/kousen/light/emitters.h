@@ -29,7 +29,11 @@ class Emitters {
     float pdf;     // solid-angle density at the receiver of having drawn it
   };
   // One point of one emitter seen from `from`; nothing when it faces away or is degenerate.
-  std::optional<Sample> sample(const Vec3& from, float uChoice, const Vec2& uArea) const;
+  // With few emitters u.x both chooses the emitter and, rescaled to the chosen one's share,
+  // places the point (as Cycles does): a pixel's stratified pairs then stay stratified over
+  // all the emitters together, e.g. both triangles of a quad light. With many, the rescaled
+  // value would keep too few bits, and uChoice chooses instead.
+  std::optional<Sample> sample(const Vec3& from, const Vec2& u, float uChoice) const;
   // The solid-angle density with which sample() would draw the point `hit` of part `part` of
   // `primitive` from `from` (0 for surfaces that are not emitters).
   float pdf(const Primitive* primitive, uint32_t part, const Vec3& from,

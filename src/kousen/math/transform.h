@@ -31,6 +31,7 @@ class Transform {
   Transform then(const Transform& other) const;
 
   Transform inverse() const { return {inv_, m_}; }
+  const Matrix4& matrix() const { return m_; }
 
   Vec3 point(const Vec3& p) const;
   // The transformed point and, in *error, a bound on its absolute error given the bound

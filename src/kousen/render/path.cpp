@@ -55,7 +55,7 @@ Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Frame& frame
     wi = es.wi, le = es.radiance, pdf = envChoice * es.pdf, atInfinity = true;
   } else {
     choose = envChoice > 0 ? (choose - envChoice) / (1 - envChoice) : choose;
-    const auto ls = emitters_.sample(si.p, std::min(choose, 0.99999994f), u);
+    const auto ls = emitters_.sample(si.p, u, std::min(choose, 0.99999994f));
     if (!ls) return sum;
     wi = ls->wi, le = ls->radiance, pdf = (1 - envChoice) * ls->pdf, atInfinity = false;
     target = ls->p;

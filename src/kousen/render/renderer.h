@@ -34,7 +34,7 @@ struct RenderProgress {
 
 // Adds samples to `film` (already holding some, when resuming) until every pixel has job.spp,
 // in passes over 16×16 tiles in parallel, each pass taking every pixel up to the next few
-// samples. Sample s of a pixel is placed by pixelSample(s, spp, pixel seed) and added in index
+// samples. Sample s of a pixel is placed by its Sampler (pixel seed, s) and added in index
 // order, so the film depends only on the job and the scene, not on the thread count or on where
 // a render was interrupted and resumed.
 RayCounts render(const Camera& camera, const Integrator& integrator, const RenderJob& job,

@@ -8,7 +8,7 @@ namespace kousen {
 
 namespace {
 
-uint32_t reverseBits(uint32_t x) {
+constexpr uint32_t reverseBits(uint32_t x) {
   x = __builtin_bswap32(x);
   x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
   x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
@@ -29,43 +29,54 @@ uint32_t scrambleReversed(uint32_t x, uint32_t seed) {
 
 // The second Sobol dimension is linear over GF(2) in the index bits, with direction numbers
 // (primitive polynomial x + 1) v0 = 1/2, v_k = v_{k−1} ⊕ v_{k−1}/2 (Pascal's triangle mod 2):
-// tabulated per index byte, four lookups instead of a loop over 32 bits.
-constexpr auto kSobol1 = [] {
+// tabulated per index byte, four lookups instead of a loop over 32 bits. The table holds the
+// values bit-reversed, the form the Owen scramble works on.
+constexpr auto kSobol1Reversed = [] {
   std::array<std::array<uint32_t, 256>, 4> table{};
   uint32_t v[32];
   v[0] = 1u << 31;
   for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
   for (int b = 0; b < 4; ++b)
-    for (uint32_t x = 0; x < 256; ++x)
+    for (uint32_t x = 0; x < 256; ++x) {
+      uint32_t sum = 0;
       for (int j = 0; j < 8; ++j)
-        if (x >> j & 1) table[b][x] ^= v[8 * b + j];
+        if (x >> j & 1) sum ^= v[8 * b + j];
+      table[b][x] = reverseBits(sum);
+    }
   return table;
 }();
+
+uint32_t sobol1Reversed(uint32_t index) {
+  return kSobol1Reversed[0][index & 0xff] ^ kSobol1Reversed[1][index >> 8 & 0xff] ^
+         kSobol1Reversed[2][index >> 16 & 0xff] ^ kSobol1Reversed[3][index >> 24];
+}
 
 }  // namespace
 
 uint32_t sobol0(uint32_t index) { return reverseBits(index); }
 
-uint32_t sobol1(uint32_t index) {
-  return kSobol1[0][index & 0xff] ^ kSobol1[1][index >> 8 & 0xff] ^ kSobol1[2][index >> 16 & 0xff] ^
-         kSobol1[3][index >> 24];
-}
+uint32_t sobol1(uint32_t index) { return reverseBits(sobol1Reversed(index)); }
 
 uint32_t owenScramble(uint32_t bits, uint32_t seed) {
   return reverseBits(scrambleReversed(reverseBits(bits), seed));
 }
 
+Sampler::Sampler(uint64_t pixelSeed, uint32_t sampleIndex)
+    : seed_(pixelSeed), reversedIndex_(reverseBits(sampleIndex)) {}
+
 // Shuffles the order of the pixel's samples for one pair: an Owen scramble of the index is a
 // permutation that keeps every power-of-two prefix a power-of-two block.
-uint32_t Sampler::sobolIndex(uint64_t h) const { return owenScramble(index_, uint32_t(h)); }
+uint32_t Sampler::sobolIndex(uint64_t h) const {
+  return reverseBits(scrambleReversed(reversedIndex_, uint32_t(h)));
+}
 
-// Each coordinate is scrambled on its own (sobol0 is the reversed index, so its scramble
-// needs no reversal in); 24 bits keep the largest value below 1 after rounding to float.
+// Each coordinate is scrambled on its own, in the bit-reversed form (sobol0 is the reversed
+// index itself); 24 bits keep the largest value below 1 after rounding to float.
 Vec2 Sampler::get2D() {
   const uint64_t h = hashCombine(seed_, pair_++);
   const uint32_t i = sobolIndex(h);
   return {toUnit(reverseBits(scrambleReversed(i, uint32_t(h >> 32)))),
-          toUnit(owenScramble(sobol1(i), uint32_t(mix64(h))))};
+          toUnit(reverseBits(scrambleReversed(sobol1Reversed(i), uint32_t(mix64(h)))))};
 }
 
 float Sampler::get1D() {

@@ -16,14 +16,14 @@ namespace kousen {
 // images are the same on any number of threads and a render can continue to more samples.
 class Sampler {
  public:
-  Sampler(uint64_t pixelSeed, uint32_t sampleIndex) : seed_(pixelSeed), index_(sampleIndex) {}
+  Sampler(uint64_t pixelSeed, uint32_t sampleIndex);
 
   float get1D();  // the first of a pair of its own: stratified in one dimension
   Vec2 get2D();
 
  private:
   uint64_t seed_;
-  uint32_t index_;
+  uint32_t reversedIndex_;  // the sample index, bit-reversed
   uint32_t pair_ = 0;
 
   uint32_t sobolIndex(uint64_t h) const;

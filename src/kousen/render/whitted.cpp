@@ -68,7 +68,7 @@ Rgb WhittedIntegrator::localShading(const SurfaceInteraction& si, const Material
   // An area light as a point light at a random point of it: I = L_e / pdf (solid angle), so
   // that the average over samples is k_d ∫ L_e cos dω, the point light's k_d I cos in the limit.
   const auto ls =
-      emitters_.empty() ? std::nullopt : emitters_.sample(si.p, sampler.get1D(), sampler.get2D());
+      emitters_.empty() ? std::nullopt : emitters_.sample(si.p, sampler.get2D(), sampler.get1D());
   if (ls) {
     const float cosine = dot(n, ls->wi);
     if (cosine > 0 && dot(ng, ls->wi) > 0) {

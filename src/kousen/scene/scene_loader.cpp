@@ -520,7 +520,7 @@ class Loader {
   }
 
   void readInstance(const JsonNode& n) {
-    n.allowKeys({"type", "of", "material", "transform"});
+    n.allowKeys({"type", "of", "material", "transform", "transform_end"});
     const JsonNode of = n["of"];
     const std::string name = of.string();
     const auto it = meshes_.find(name);
@@ -532,7 +532,17 @@ class Loader {
     }
     const PlacedMesh& m = it->second;
     const Transform toWorld = n.has("transform") ? readTransform(n["transform"]) : Transform();
-    auto shape = std::make_unique<Instance>(*m.shape, toWorld);
+    std::unique_ptr<Instance> shape;
+    if (auto end = n.find("transform_end")) {
+      const Transform toWorldEnd = readTransform(*end);
+      // In between, the stretch would pass through zero: the object would flatten.
+      if (toWorldEnd.swapsHandedness() != toWorld.swapsHandedness())
+        end->fail("mirrors space where 'transform' does not (or the other way round)");
+      shape = std::make_unique<Instance>(*m.shape, AnimatedTransform(toWorld, toWorldEnd));
+      scene_.hasMotion = true;
+    } else {
+      shape = std::make_unique<Instance>(*m.shape, toWorld);
+    }
     const Material* override = n.has("material") ? materialRef(n["material"]) : nullptr;
     primitives_.push_back(
         {shape.get(), override ? override : m.uniform, override ? nullptr : m.parts});
