@@ -26,6 +26,7 @@ add_library(kousen_core
   kousen/scene/error.cpp
   kousen/scene/json_node.cpp
   kousen/scene/obj_reader.cpp
+  kousen/scene/pbrt_import.cpp
   kousen/scene/ply_reader.cpp
   kousen/scene/gltf_reader.cpp
   kousen/scene/mesh_file.cpp

@@ -29,6 +29,7 @@ add_executable(kousen_tests
   test_metaballs.cpp
   test_ply.cpp
   test_gltf.cpp
+  test_pbrt_import.cpp
   test_ray_batch.cpp
   test_fuzz_regressions.cpp
 )

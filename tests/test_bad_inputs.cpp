@@ -86,7 +86,8 @@ std::vector<std::string> commandFor(const std::string& file) {
   if (ext == ".rays")
     return {"trace", (fs::path(KOUSEN_SOURCE_DIR) / "scenes/models/cornell_box.obj").string(),
             file};
-  if (ext == ".png" || ext == ".exr" || ext == ".pfm" || ext == ".hdr")
+  if (ext == ".png" || ext == ".exr" || ext == ".pfm" || ext == ".hdr" || ext == ".jpg" ||
+      ext == ".tga")
     return {"compare", file, file};
   return {"rays", file, "--kind", "primary", "-n", "16", "-o", out + ".rays"};
 }

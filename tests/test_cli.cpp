@@ -201,6 +201,35 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
 }
 
+// A pbrt-v4 scene renders directly, and `kousen convert` writes a Kousen scene (elsewhere:
+// its file paths re-anchored) that renders the same image bit for bit.
+TEST(Cli, PbrtScenesRenderAndConvertToTheSameImage) {
+  std::vector<std::string> scenes = {KOUSEN_SOURCE_DIR "/scenes/pbrt/spheres.pbrt"};
+  const fs::path shared = KOUSEN_SOURCE_DIR "/../shared/data/bitterli/veach-mis/scene-v4.pbrt";
+  if (fs::is_regular_file(shared)) scenes.push_back(shared.string());  // with PLY files
+  fs::create_directories(temp("kousen-converted"));
+  for (size_t k = 0; k < scenes.size(); ++k) {
+    SCOPED_TRACE(scenes[k]);
+    const fs::path json = temp("kousen-converted") / ("scene" + std::to_string(k) + ".json");
+    const CliRun converted = kousen("convert " + scenes[k] + " " + json.string());
+    ASSERT_EQ(converted.status, 0) << converted.err;
+    const std::string settings = " --width 24 --height 16 --spp 2 --threads 2 -q -o ";
+    const fs::path a = temp("kousen-pbrt-direct.pfm"), b = temp("kousen-pbrt-converted.pfm");
+    const CliRun direct = kousen("render " + scenes[k] + settings + a.string());
+    ASSERT_EQ(direct.status, 0) << direct.err;
+    const CliRun viaJson = kousen("render " + json.string() + settings + b.string());
+    ASSERT_EQ(viaJson.status, 0) << viaJson.err;
+    EXPECT_TRUE(readImage(a).pixels == readImage(b).pixels);
+  }
+  // A pbrt file that names a missing mesh: status 2, the file and line named.
+  const fs::path bad = temp("kousen-missing-mesh.pbrt");
+  std::ofstream(bad) << "WorldBegin\nShape \"plymesh\" \"string filename\" \"nowhere.ply\"\n";
+  const CliRun r = kousen("render " + bad.string() + " -q -o " + temp("kousen-never.png").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("kousen-missing-mesh.pbrt:2: plymesh: cannot read"), std::string::npos)
+      << r.err;
+}
+
 TEST(Cli, MemoryLimitRefusesBeforeAllocating) {
   const CliRun film =
       kousen("render " + kScene + " --width 20000 --height 20000 --max-memory 1G -o " +

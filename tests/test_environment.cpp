@@ -130,3 +130,39 @@ TEST(EnvironmentMap, LambertianPlaneUnderTheSky) {
 
 }  // namespace
 }  // namespace kousen
+
+namespace kousen {
+namespace {
+
+// pbrt-v4's equal-area square maps: the inner diamond of the square is the light space's +z
+// hemisphere. White inside, black outside, resampled to equirectangular: white exactly where
+// the direction (brought to light space) has z > 0.
+TEST(EqualAreaMap, HemispheresLandWhereTheTransformPutsThem) {
+  Image square(64, 64);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      square.at(x, y) = Rgb{
+          std::abs((x + 0.5f) / 64 - 0.5f) + std::abs((y + 0.5f) / 64 - 0.5f) < 0.5f ? 1.0f : 0.0f};
+  for (const Transform& worldFromLight : {Transform(), Transform::rotate({1, 0, 0}, -90)}) {
+    const Image e = equirectFromEqualArea(square, worldFromLight, 32);
+    ASSERT_EQ(e.width, 64);
+    const Transform lightFromWorld = worldFromLight.inverse();
+    int checked = 0;
+    for (int row = 0; row < 32; ++row)
+      for (int column = 0; column < 64; ++column) {
+        const float theta = std::numbers::pi_v<float> * (row + 0.5f) / 32,
+                    phi = 2 * std::numbers::pi_v<float> * (column + 0.5f) / 64 -
+                          std::numbers::pi_v<float>;
+        const Vec3 world{std::sin(theta) * std::sin(phi), std::cos(theta),
+                         -std::sin(theta) * std::cos(phi)};
+        const float z = normalize(lightFromWorld.vector(world)).z;
+        if (std::abs(z) < 0.15f) continue;  // the blurred seam
+        EXPECT_NEAR(e.at(column, row).x, z > 0 ? 1 : 0, 1e-3f) << row << ", " << column;
+        ++checked;
+      }
+    EXPECT_GT(checked, 1200);
+  }
+}
+
+}  // namespace
+}  // namespace kousen

@@ -136,6 +136,33 @@ TEST(ImageIo, JpegIsDecodedFromSrgb) {
   }
 }
 
+// TGA, raw and run-length encoded: 2 × 2 pixels, BGR, stored bottom row first.
+TEST(ImageIo, TgaRawAndRunLengthDecodeTheSamePixels) {
+  auto header = [](uint8_t type) {
+    std::string h(18, '\0');
+    h[2] = char(type), h[12] = 2, h[14] = 2, h[16] = 24;
+    return h;
+  };
+  // Bottom row: red, green; top row: blue, blue.
+  const std::string raw =
+      header(2) + std::string("\x00\x00\xff\x00\xff\x00\xff\x00\x00\xff\x00\x00", 12);
+  const std::string rle =
+      header(10) + std::string("\x01\x00\x00\xff\x00\xff\x00\x81\xff\x00\x00", 11);
+  for (const std::string& bytes : {raw, rle}) {
+    const fs::path path = tempPath("kousen-image-test.tga");
+    std::ofstream(path, std::ios::binary) << bytes;
+    const Image img = readImage(path);
+    ASSERT_EQ(img.width, 2);
+    EXPECT_EQ(img.at(0, 1), Rgb(1, 0, 0));
+    EXPECT_EQ(img.at(1, 1), Rgb(0, 1, 0));
+    EXPECT_EQ(img.at(0, 0), Rgb(0, 0, 1));
+    EXPECT_EQ(img.at(1, 0), Rgb(0, 0, 1));
+    // Cut short: an input error, not a partly black image.
+    std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() - 2);
+    EXPECT_THROW(readImage(path), InputError);
+  }
+}
+
 TEST(ImageIo, UnknownExtensionIsAnInputError) {
   EXPECT_THROW(writeImage(gradient(), tempPath("kousen.bmp")), InputError);
 }

@@ -107,8 +107,8 @@ TEST(SceneErrors, DegenerateCameraVectors) {
   expectError(scene(R"("camera": {"eye": [0, 0, 5]})"), "camera", "exactly one of 'look_at'");
   expectError(
       scene(
-          R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "screen": {"left": 1, "right": -1, "bottom": -1, "top": 1, "distance": 1}})"),
-      "camera.screen.right", "greater than left");
+          R"("camera": {"eye": [0, 0, 5], "view": [0, 0, -1], "screen": {"left": 1, "right": 1, "bottom": -1, "top": 1, "distance": 1}})"),
+      "camera.screen.right", "differ from left");
 }
 
 TEST(SceneErrors, UnknownMaterialName) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "compare_command.h"
+#include "convert_command.h"
 #include "render_command.h"
 #include "trace_command.h"
 
@@ -14,7 +15,9 @@ int main(int argc, char** argv) {
 
   kousen::RenderOptions o;
   CLI::App* render = app.add_subcommand("render", "Render a JSON scene to an image");
-  render->add_option("scene", o.scene, "Scene file (JSON)")->required();
+  render->add_option("scene", o.scene, "Scene file (Kousen JSON, or pbrt-v4 .pbrt)")->required();
+  render->add_option("--format", o.format, "Scene format: auto (by extension), kousen, pbrt")
+      ->check(CLI::IsMember({"auto", "kousen", "pbrt"}));
   render->add_option("-o,--output", o.output,
                      "Output image: .png (8-bit sRGB), .exr or .pfm (linear float); "
                      "default <scene name>.png");
@@ -101,6 +104,14 @@ int main(int argc, char** argv) {
   rays->add_option("--seed", r.seed, "Seed");
   rays->add_option("-o,--output", r.output, "Output batch (.rays)")->required();
 
+  kousen::ConvertOptions v;
+  CLI::App* convert = app.add_subcommand(
+      "convert", "Write a pbrt-v4 scene as the equivalent Kousen JSON scene (docs/import.md)");
+  convert->add_option("scene", v.scene, "Scene file (.pbrt)")->required();
+  convert->add_option("output", v.output, "Kousen scene to write (.json)")->required();
+  convert->add_option("--format", v.format, "Scene format: auto (by extension), pbrt")
+      ->check(CLI::IsMember({"auto", "pbrt"}));
+
   kousen::CompareOptions c;
   CLI::App* compare =
       app.add_subcommand("compare", "Compare an image with a reference (RMSE, largest difference)");
@@ -116,5 +127,6 @@ int main(int argc, char** argv) {
   if (trace->parsed()) return kousen::runTrace(t);
   if (rays->parsed()) return kousen::runRays(r);
   if (compare->parsed()) return kousen::runCompare(c);
+  if (convert->parsed()) return kousen::runConvert(v);
   return kousen::runRender(o);
 }

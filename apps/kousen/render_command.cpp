@@ -112,7 +112,9 @@ int runRender(const RenderOptions& o) {
     if (o.spp) sceneLimits.spp = any;
     if (o.maxDepth) sceneLimits.depth = any;
     Scene scene;  // its BVHs are built with the render's workers
-    withWorkers(o.threads, [&] { scene = loadScene(o.scene, &warnings, sceneLimits); });
+    withWorkers(o.threads, [&] {
+      scene = loadScene(o.scene, &warnings, sceneLimits, sceneFormatNamed(o.format));
+    });
     for (const auto& w : warnings)
       std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
     RenderSettings& s = scene.settings;

@@ -8,7 +8,8 @@ namespace kousen {
 
 struct RenderOptions {
   std::string scene;
-  std::string output;  // empty: <scene name>.png in the current folder
+  std::string format = "auto";  // auto (by extension), kousen, pbrt
+  std::string output;           // empty: <scene name>.png in the current folder
   std::optional<int> spp, width, height, maxDepth;
   std::optional<uint64_t> seed;
   int threads = 0;

@@ -201,6 +201,63 @@ Image readPfm(const std::filesystem::path& path) {
   return image;
 }
 
+// Truevision TGA: an 18-byte header, an ID field, then pixels (BGR or BGRA, or grey), raw
+// (types 2, 3) or run-length encoded in packets of up to 128 pixels (10, 11); bottom-up unless
+// descriptor bit 5 says top-down. Colour-mapped images are not read.
+Image readTga(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  uint8_t header[18];
+  if (!in.read(reinterpret_cast<char*>(header), 18))
+    throw InputError(fmt::format("{}: not a readable TGA: shorter than its header", path.string()));
+  const int idLength = header[0], colourMapType = header[1], type = header[2];
+  const int w = header[12] | header[13] << 8, h = header[14] | header[15] << 8;
+  const int bits = header[16];
+  const bool topDown = header[17] & 0x20, rle = type == 10 || type == 11;
+  const bool grey = type == 3 || type == 11;
+  if (colourMapType != 0 || !(type == 2 || type == 3 || type == 10 || type == 11))
+    throw InputError(
+        fmt::format("{}: not a readable TGA: only true-colour and grey images are read (type {})",
+                    path.string(), type));
+  if (grey ? bits != 8 : bits != 24 && bits != 32)
+    throw InputError(fmt::format("{}: not a readable TGA: {} bits per pixel", path.string(), bits));
+  const int bytes = bits / 8;
+  // A packet of one repeated pixel (1 + bytes) stands for 128 of them.
+  checkDecodedSize(path, w, h, uint64_t(w) * uint64_t(h) * uint64_t(bytes),
+                   rle ? uint64_t(128 * bytes) / uint64_t(1 + bytes) + 1 : 1);
+  in.ignore(idLength);
+  Image image(w, h);
+  const size_t count = size_t(w) * size_t(h);
+  std::vector<uint8_t> pixel(static_cast<size_t>(bytes));
+  auto store = [&](size_t i) {
+    const int x = int(i % size_t(w)), y = topDown ? int(i / size_t(w)) : h - 1 - int(i / size_t(w));
+    image.at(x, y) = grey
+                         ? Rgb{decodeSrgb8(pixel[0])}
+                         : Rgb{decodeSrgb8(pixel[2]), decodeSrgb8(pixel[1]), decodeSrgb8(pixel[0])};
+  };
+  auto readPixel = [&] { return bool(in.read(reinterpret_cast<char*>(pixel.data()), bytes)); };
+  for (size_t i = 0; i < count;) {
+    int run = 1;
+    bool repeated = false;
+    if (rle) {
+      const int packet = in.get();
+      if (packet < 0) break;
+      run = (packet & 0x7f) + 1, repeated = packet & 0x80;
+      if (i + size_t(run) > count)
+        throw InputError(fmt::format("{}: not a readable TGA: a run crosses the end of the image",
+                                     path.string()));
+    }
+    if (repeated && !readPixel()) break;
+    for (int k = 0; k < run; ++k, ++i) {
+      if (!repeated && !readPixel())
+        throw InputError(fmt::format("{}: not a readable TGA: truncated", path.string()));
+      store(i);
+    }
+    if (!in) throw InputError(fmt::format("{}: not a readable TGA: truncated", path.string()));
+  }
+  if (!in) throw InputError(fmt::format("{}: not a readable TGA: truncated", path.string()));
+  return image;
+}
+
 // Radiance RGBE (.hdr): a text header, "-Y height +X width", then scanlines of 4-byte RGBE
 // pixels, each either flat or run-length encoded channel by channel.
 Image readHdr(const std::filesystem::path& path) {
@@ -374,6 +431,7 @@ Image readImage(const std::filesystem::path& path) {
   const std::string ext = lowerExtension(path);
   if (ext == ".hdr") return readHdr(path);
   if (ext == ".jpg" || ext == ".jpeg") return readJpeg(path);
+  if (ext == ".tga") return readTga(path);
   switch (imageFormatFor(path)) {
     case ImageFormat::kPng:
       return readPng(path);

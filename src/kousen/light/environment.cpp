@@ -96,4 +96,48 @@ float EnvironmentMap::pdf(const Vec3& direction) const {
                       : 0;
 }
 
+namespace {
+
+// Clarberg's mapping of the unit sphere onto [0, 1]² (as pbrt-v4 uses it): the octants of
+// the sphere onto the triangles of an octahedron unfolded into the square, preserving area.
+Vec2 equalAreaSquare(const Vec3& d) {
+  const float x = std::abs(d.x), y = std::abs(d.y), z = std::abs(d.z);
+  const float r = std::sqrt(std::max(0.0f, 1 - z));
+  const float a = std::max(x, y), b = a == 0 ? 0 : std::min(x, y) / a;
+  float phi = std::atan(b) * 2 / kPi;
+  if (x < y) phi = 1 - phi;
+  float v = phi * r, u = r - v;
+  if (d.z < 0) {
+    std::swap(u, v);
+    u = 1 - u, v = 1 - v;
+  }
+  return {0.5f * (std::copysign(u, d.x) + 1), 0.5f * (std::copysign(v, d.y) + 1)};
+}
+
+}  // namespace
+
+Image equirectFromEqualArea(const Image& square, const Transform& worldFromLight, int height) {
+  const Transform lightFromWorld = worldFromLight.inverse();
+  Image out(2 * height, height);
+  const int w = square.width, h = square.height;
+  for (int row = 0; row < height; ++row)
+    for (int column = 0; column < 2 * height; ++column) {
+      const float theta = kPi * (float(row) + 0.5f) / float(height),
+                  phi = 2 * kPi * (float(column) + 0.5f) / float(2 * height) - kPi;
+      const Vec3 world{std::sin(theta) * std::sin(phi), std::cos(theta),
+                       -std::sin(theta) * std::cos(phi)};
+      const Vec2 uv = equalAreaSquare(normalize(lightFromWorld.vector(world)));
+      // Bilinear between texel centres, clamped at the border.
+      const float fx = uv.x * float(w) - 0.5f, fy = uv.y * float(h) - 0.5f;
+      const int x0 = std::clamp(int(std::floor(fx)), 0, w - 1),
+                y0 = std::clamp(int(std::floor(fy)), 0, h - 1);
+      const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+      const float tx = std::clamp(fx - float(x0), 0.0f, 1.0f),
+                  ty = std::clamp(fy - float(y0), 0.0f, 1.0f);
+      out.at(column, row) = (square.at(x0, y0) * (1 - tx) + square.at(x1, y0) * tx) * (1 - ty) +
+                            (square.at(x0, y1) * (1 - tx) + square.at(x1, y1) * tx) * ty;
+    }
+  return out;
+}
+
 }  // namespace kousen

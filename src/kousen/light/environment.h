@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "kousen/image/image.h"
+#include "kousen/math/transform.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {
@@ -34,5 +35,10 @@ class EnvironmentMap {
   std::vector<float> cdf_;       // per row, conditional over its columns (width entries each)
   std::vector<float> texelPdf_;  // discrete probability of each texel
 };
+
+// pbrt-v4's environment maps: a square image in Clarberg's equal-area octahedral mapping of the
+// sphere (+z up in the light's space, placed by `worldFromLight`), resampled bilinearly into
+// the equirectangular layout above, `height` rows by 2·height columns.
+Image equirectFromEqualArea(const Image& square, const Transform& worldFromLight, int height);
 
 }  // namespace kousen

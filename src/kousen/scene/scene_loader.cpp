@@ -22,6 +22,7 @@
 #include "kousen/scene/error.h"
 #include "kousen/scene/json_node.h"
 #include "kousen/scene/mesh_file.h"
+#include "kousen/scene/pbrt_import.h"
 
 namespace kousen {
 
@@ -90,7 +91,8 @@ class Loader {
       ScreenWindow w{(*s)["left"].number(), (*s)["right"].number(), (*s)["bottom"].number(),
                      (*s)["top"].number(),
                      (*s)["distance"].numberInRange(0, JsonNode::kMaxMagnitude, true)};
-      if (!(w.right > w.left)) (*s)["right"].fail("right must be greater than left");
+      // right < left mirrors the image left to right (pbrt's left-handed cameras).
+      if (!(w.right != w.left)) (*s)["right"].fail("right must differ from left");
       if (!(w.top > w.bottom)) (*s)["top"].fail("top must be greater than bottom");
       c.screen = w;
     }
@@ -221,15 +223,29 @@ class Loader {
 
   // {"file": "sky.hdr", "scale": s}: an equirectangular image around the scene.
   void readEnvironment(const JsonNode& n) {
-    n.allowKeys({"file", "scale"});
+    n.allowKeys({"file", "scale", "mapping", "transform"});
     const float scale = n.has("scale") ? n["scale"].numberInRange(0, 1e9f) : 1;
     const JsonNode file = n["file"];
+    const std::string mapping = n.has("mapping") ? n["mapping"].string() : "equirectangular";
+    if (mapping != "equirectangular" && mapping != "equal-area")
+      n["mapping"].fail(
+          fmt::format("unknown mapping '{}'; available: equirectangular, equal-area", mapping));
+    if (n.has("transform") && mapping != "equal-area")
+      n["transform"].fail("only an equal-area map is placed by a transform");
+    Image image;
     try {
-      scene_.environment =
-          std::make_unique<EnvironmentMap>(kousen::readImage(baseDir_ / file.string()), scale);
+      image = kousen::readImage(baseDir_ / file.string());
     } catch (const InputError& e) {
       file.fail(e.what());
     }
+    if (mapping == "equal-area") {
+      if (image.width != image.height)
+        file.fail(fmt::format("an equal-area map is square; this one is {} x {}", image.width,
+                              image.height));
+      const Transform toWorld = n.has("transform") ? readTransform(n["transform"]) : Transform();
+      image = equirectFromEqualArea(image, toWorld, image.height);
+    }
+    scene_.environment = std::make_unique<EnvironmentMap>(std::move(image), scale);
   }
 
   // {"type": "checker", "scale": s, "colours": [even, odd]} or {"type": "image", "file": f}.
@@ -433,17 +449,85 @@ class Loader {
     std::vector<const Material*> faces;
   };
 
+  // "positions": [x, y, z, ...] and "indices" (three per triangle), optionally "normals" (one
+  // per vertex) and "uvs" (two numbers per vertex): a mesh written in the scene itself.
+  static MeshFile readInlineMesh(const JsonNode& n) {
+    MeshFile m;
+    m.mesh = std::make_shared<TriangleMesh>();
+    auto triples = [](const JsonNode& a, size_t expected, const char* what) {
+      a.expectArray();
+      if (a.size() % 3 || (expected && a.size() != 3 * expected) || a.size() == 0)
+        a.fail(expected ? fmt::format("expected {} for each of the {} vertices", what, expected)
+                        : fmt::format("expected {} for each vertex", what));
+      std::vector<Vec3> v;
+      for (size_t i = 0; i < a.size(); i += 3)
+        v.push_back({a[i].number(), a[i + 1].number(), a[i + 2].number()});
+      return v;
+    };
+    m.mesh->positions = triples(n["positions"], 0, "x, y, z");
+    const size_t vertices = m.mesh->positions.size();
+    const JsonNode indices = n["indices"];
+    indices.expectArray();
+    if (indices.size() % 3 || indices.size() == 0)
+      indices.fail("expected three vertex indices per triangle");
+    for (size_t i = 0; i < indices.size(); ++i) {
+      const uint64_t k = indices[i].unsignedInteger();
+      if (k >= vertices)
+        indices[i].fail(fmt::format("vertex {} does not exist: the mesh has {}", k, vertices));
+      m.mesh->indices.push_back(uint32_t(k));
+    }
+    if (auto normals = n.find("normals")) m.mesh->normals = triples(*normals, vertices, "a normal");
+    if (auto uvs = n.find("uvs")) {
+      uvs->expectArray();
+      if (uvs->size() != 2 * vertices)
+        uvs->fail(fmt::format("expected u, v for each of the {} vertices", vertices));
+      for (size_t i = 0; i < uvs->size(); i += 2)
+        m.mesh->uvs.push_back({(*uvs)[i].number(), (*uvs)[i + 1].number()});
+    }
+    m.triangleMaterial.assign(m.mesh->triangleCount(), -1);
+    return m;
+  }
+
+  static bool flag(const JsonNode& n, std::string_view key) {
+    const auto v = n.find(key);
+    if (!v) return false;
+    if (!v->json().is_boolean()) v->fail("expected true or false");
+    return v->json().get<bool>();
+  }
+
   MeshDefinition readMeshFileNode(const JsonNode& n) {
-    const JsonNode fileNode = n["file"];
-    const std::filesystem::path path = baseDir_ / fileNode.string();
-    reserveMemoryFor(path, fileNode);
+    if (n.has("positions") == n.has("file"))
+      n.fail("a mesh needs exactly one of 'file' and 'positions'");
+    const JsonNode fileNode = n.has("file") ? n["file"] : n;
     MeshFile obj;
-    try {
-      obj = readMeshFile(path, budget_ - std::min(budget_, scene_.geometryBytesEstimate));
-    } catch (const InputError& e) {
-      fileNode.fail(e.what());
+    if (n.has("positions")) {
+      obj = readInlineMesh(n);
+    } else {
+      const std::filesystem::path path = baseDir_ / fileNode.string();
+      reserveMemoryFor(path, fileNode);
+      try {
+        obj = readMeshFile(path, budget_ - std::min(budget_, scene_.geometryBytesEstimate));
+      } catch (const InputError& e) {
+        fileNode.fail(e.what());
+      }
     }
     if (auto t = n.find("transform")) obj.mesh->apply(readTransform(*t));
+    // Which side is the front (where emission leaves): the winding's, reversed, and/or turned
+    // triangle by triangle to the vertex normals when there are any (pbrt's rule).
+    TriangleMesh& mesh = *obj.mesh;
+    auto swapWinding = [&](size_t t) {
+      std::swap(mesh.indices[3 * t + 1], mesh.indices[3 * t + 2]);
+    };
+    if (flag(n, "reverse_winding"))
+      for (size_t t = 0; t < mesh.triangleCount(); ++t) swapWinding(t);
+    if (flag(n, "face_normals") && !mesh.normals.empty())
+      for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+        const uint32_t* i = &mesh.indices[3 * t];
+        const Vec3 w = cross(mesh.positions[i[1]] - mesh.positions[i[0]],
+                             mesh.positions[i[2]] - mesh.positions[i[0]]);
+        if (dot(w, mesh.normals[i[0]] + mesh.normals[i[1]] + mesh.normals[i[2]]) < 0)
+          swapWinding(t);
+      }
     const Material* override = n.has("material") ? materialRef(n["material"]) : nullptr;
     std::vector<const Material*> fromFile;
     for (const Material& m : obj.materials) {
@@ -496,7 +580,8 @@ class Loader {
   }
 
   void readMesh(const JsonNode& n) {
-    n.allowKeys({"type", "file", "material", "transform"});
+    n.allowKeys({"type", "file", "positions", "indices", "normals", "uvs", "material", "transform",
+                 "reverse_winding", "face_normals"});
     MeshDefinition d = readMeshFileNode(n);
     if (scene_.settings.accelerator == AcceleratorKind::kLinear) {
       // The lecture's loop: every triangle an object of its own, tested by every ray.
@@ -514,7 +599,8 @@ class Loader {
     n.expectObject();
     for (const auto& [name, unused] : n.json().items()) {
       const JsonNode d = n[name];
-      d.allowKeys({"file", "material", "transform"});
+      d.allowKeys({"file", "positions", "indices", "normals", "uvs", "material", "transform",
+                   "reverse_winding", "face_normals"});
       meshes_.emplace(name, buildMesh(readMeshFileNode(d)));
     }
   }
@@ -627,13 +713,37 @@ Scene loadSceneFromText(const std::string& text, const std::string& fileName,
     if (auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
     throw InputError(fmt::format("{}:{}:{}: JSON syntax error: {}", fileName, line, column, what));
   }
+  return loadSceneFromJson(json, fileName, baseDir, warnings, limits);
+}
+
+Scene loadSceneFromJson(const nlohmann::json& json, const std::string& fileName,
+                        const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
+                        const Limits& limits) {
   Scene scene;
   Loader(scene, baseDir, warnings, limits).load(JsonNode(json, "", fileName));
   return scene;
 }
 
+SceneFormat sceneFormatNamed(const std::string& name) {
+  if (name == "auto") return SceneFormat::kAuto;
+  if (name == "kousen") return SceneFormat::kKousen;
+  if (name == "pbrt") return SceneFormat::kPbrt;
+  throw InputError(fmt::format("unknown scene format '{}'; available: auto, kousen, pbrt", name));
+}
+
+SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat requested) {
+  if (requested != SceneFormat::kAuto) return requested;
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext == ".pbrt" ? SceneFormat::kPbrt : SceneFormat::kKousen;
+}
+
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
-                const Limits& limits) {
+                const Limits& limits, SceneFormat format) {
+  if (sceneFormatOf(file, format) == SceneFormat::kPbrt)
+    return loadSceneFromJson(importPbrt(file, warnings), file.string() + " (imported from pbrt)",
+                             file.parent_path(), warnings, limits);
   checkReadableFile(file, "scene");
   std::ifstream in(file, std::ios::binary);
   std::stringstream buffer;

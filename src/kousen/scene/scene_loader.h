@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -16,11 +17,23 @@ namespace kousen {
 // Settings past `limits` are refused with a hint how to raise the limit; meshes are refused
 // before they are read when their estimated memory (from their file sizes) would take the total
 // past `limits.memoryBytes`.
+// Scene files are Kousen JSON, or pbrt-v4 scenes imported by scene/pbrt_import.h; kAuto goes
+// by the extension (.pbrt: pbrt, anything else: Kousen).
+enum class SceneFormat { kAuto, kKousen, kPbrt };
+SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat requested);
+// "auto", "kousen" or "pbrt" (the --format option); InputError for anything else.
+SceneFormat sceneFormatNamed(const std::string& name);
+
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
-                const Limits& limits = {});
+                const Limits& limits = {}, SceneFormat format = SceneFormat::kAuto);
 
 // The same from text in memory; relative mesh paths resolve against `baseDir`.
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
+                        const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
+                        const Limits& limits = {});
+
+// The same from parsed JSON (an imported scene): `fileName` names it in messages.
+Scene loadSceneFromJson(const nlohmann::json& json, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
                         const Limits& limits = {});
 

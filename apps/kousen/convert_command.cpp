@@ -1,0 +1,52 @@
+#include "convert_command.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "exit_status.h"
+#include "kousen/scene/pbrt_import.h"
+#include "kousen/scene/scene_loader.h"
+#include "kousen/util/atomic_file.h"
+
+namespace kousen {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every "file" names a path relative to the scene it came from: re-anchor it at `to`.
+void reanchorFiles(nlohmann::json& j, const fs::path& from, const fs::path& to) {
+  if (j.is_object()) {
+    for (auto& [key, value] : j.items()) {
+      if (key == "file" && value.is_string())
+        value = (from / value.get<std::string>())
+                    .lexically_normal()
+                    .lexically_relative(to)
+                    .generic_string();
+      else
+        reanchorFiles(value, from, to);
+    }
+  } else if (j.is_array()) {
+    for (auto& value : j) reanchorFiles(value, from, to);
+  }
+}
+
+}  // namespace
+
+int runConvert(const ConvertOptions& o) {
+  return withExitStatus([&] {
+    const fs::path in(o.scene), out(o.output);
+    if (sceneFormatOf(in, sceneFormatNamed(o.format)) != SceneFormat::kPbrt)
+      throw InputError(o.scene + ": convert reads pbrt-v4 scenes (.pbrt, or --format pbrt)");
+    std::vector<std::string> warnings;
+    nlohmann::json scene = importPbrt(in, &warnings);
+    for (const auto& w : warnings)
+      std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
+    reanchorFiles(scene, fs::absolute(in).parent_path(), fs::absolute(out).parent_path());
+    writeTextAtomically(out, scene.dump(1) + "\n");
+    return 0;
+  });
+}
+
+}  // namespace kousen

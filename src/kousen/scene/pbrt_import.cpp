@@ -1,0 +1,975 @@
+#include "kousen/scene/pbrt_import.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "kousen/math/transform.h"
+#include "kousen/scene/error.h"
+
+namespace kousen {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+// ---- Tokens: words (directives, numbers, booleans), "strings", [ and ]; # comments.
+
+struct Token {
+  enum class Kind { kWord, kString, kOpen, kClose } kind;
+  std::string text;
+  int line;
+};
+
+std::vector<Token> tokenize(const std::string& text, const std::string& file) {
+  std::vector<Token> tokens;
+  int line = 1;
+  for (size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line, ++i;
+    } else if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+    } else if (c == '#') {
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else if (c == '[' || c == ']') {
+      tokens.push_back(
+          {c == '[' ? Token::Kind::kOpen : Token::Kind::kClose, std::string(1, c), line});
+      ++i;
+    } else if (c == '"') {
+      const size_t end = text.find('"', i + 1);
+      if (end == std::string::npos || text.find('\n', i + 1) < end)
+        throw InputError(fmt::format("{}:{}: a string is not closed on its line", file, line));
+      tokens.push_back({Token::Kind::kString, text.substr(i + 1, end - i - 1), line});
+      i = end + 1;
+    } else {
+      size_t end = i;
+      while (end < text.size() && !std::isspace(static_cast<unsigned char>(text[end])) &&
+             text[end] != '[' && text[end] != ']' && text[end] != '"' && text[end] != '#')
+        ++end;
+      tokens.push_back({Token::Kind::kWord, text.substr(i, end - i), line});
+      i = end;
+    }
+  }
+  return tokens;
+}
+
+// ---- Parameter lists: "type name" value, or "type name" [ values ].
+
+struct Param {
+  std::string type, name;
+  std::vector<double> numbers;
+  std::vector<std::string> strings;
+  std::vector<bool> bools;
+  int line = 0;
+  mutable bool used = false;
+};
+
+// Named spectra as RGB (linear sRGB primaries, at about 610, 550 and 465 nm): the metals'
+// complex indices (as Mitsuba's RGB tables give them) and the glasses' indices at the d line.
+struct NamedSpectrum {
+  const char* name;
+  Vec3 rgb;
+};
+constexpr NamedSpectrum kNamedSpectra[] = {
+    {"metal-Au-eta", {0.143f, 0.374f, 1.442f}},
+    {"metal-Au-k", {3.983f, 2.385f, 1.603f}},
+    {"metal-Ag-eta", {0.155f, 0.117f, 0.138f}},
+    {"metal-Ag-k", {4.828f, 3.122f, 2.147f}},
+    {"metal-Al-eta", {1.657f, 0.880f, 0.521f}},
+    {"metal-Al-k", {9.224f, 6.270f, 4.837f}},
+    {"metal-Cu-eta", {0.200f, 0.924f, 1.102f}},
+    {"metal-Cu-k", {3.912f, 2.452f, 2.142f}},
+    {"metal-CuZn-eta", {0.444f, 0.527f, 1.094f}},
+    {"metal-CuZn-k", {3.695f, 2.765f, 1.829f}},
+    {"glass-BK7", Vec3{1.5168f}},
+    {"glass-BAF10", Vec3{1.6700f}},
+    {"glass-FK51A", Vec3{1.4866f}},
+    {"glass-LASF9", Vec3{1.8503f}},
+    {"glass-F5", Vec3{1.6034f}},
+    {"glass-F10", Vec3{1.6200f}},
+    {"glass-F11", Vec3{1.6209f}},
+};
+
+class Params {
+ public:
+  Params(std::vector<Param> params, std::string directive, std::string file,
+         std::vector<std::string>* warnings)
+      : params_(std::move(params)),
+        directive_(std::move(directive)),
+        file_(std::move(file)),
+        warnings_(warnings) {}
+
+  const Param* find(const std::string& name) const {
+    for (const Param& p : params_)
+      if (p.name == name) {
+        p.used = true;
+        return &p;
+      }
+    return nullptr;
+  }
+  double number(const std::string& name, double fallback) const {
+    const Param* p = find(name);
+    if (!p) return fallback;
+    if (p->numbers.empty()) fail(*p, "expected a number");
+    return p->numbers[0];
+  }
+  bool boolean(const std::string& name, bool fallback) const {
+    const Param* p = find(name);
+    if (!p) return fallback;
+    if (!p->bools.empty()) return p->bools[0];
+    if (!p->strings.empty()) return p->strings[0] == "true";
+    fail(*p, "expected true or false");
+  }
+  std::string string(const std::string& name, const std::string& fallback) const {
+    const Param* p = find(name);
+    if (!p) return fallback;
+    if (p->strings.empty()) fail(*p, "expected a string");
+    return p->strings[0];
+  }
+  std::vector<double> numbers(const std::string& name) const {
+    const Param* p = find(name);
+    return p ? p->numbers : std::vector<double>{};
+  }
+  // An RGB from "rgb"/"color", a single "float", a named or sampled "spectrum" or a
+  // "blackbody" temperature; textures are looked up by the caller.
+  std::optional<Vec3> colour(const std::string& name) const {
+    const Param* p = find(name);
+    if (!p || p->type == "texture") return std::nullopt;
+    if (p->type == "rgb" || p->type == "color") {
+      if (p->numbers.size() != 3) fail(*p, "expected 3 numbers");
+      return Vec3{float(p->numbers[0]), float(p->numbers[1]), float(p->numbers[2])};
+    }
+    if (p->type == "float") {
+      if (p->numbers.empty()) fail(*p, "expected a number");
+      return Vec3{float(p->numbers[0])};
+    }
+    if (p->type == "spectrum") {
+      if (!p->strings.empty()) {
+        for (const NamedSpectrum& s : kNamedSpectra)
+          if (p->strings[0] == s.name) return s.rgb;
+        warn(*p,
+             fmt::format("the named spectrum '{}' is not known; stood in for by 1", p->strings[0]));
+        return Vec3{1.0f};
+      }
+      // (wavelength, value) pairs: the mean value stands in, grey.
+      if (p->numbers.size() < 2 || p->numbers.size() % 2) fail(*p, "expected (λ, value) pairs");
+      double sum = 0;
+      for (size_t i = 1; i < p->numbers.size(); i += 2) sum += p->numbers[i];
+      warn(*p, "a sampled spectrum is stood in for by its mean, grey");
+      return Vec3{float(sum / double(p->numbers.size() / 2))};
+    }
+    if (p->type == "blackbody") {
+      warn(*p, "a blackbody emitter is stood in for by white of the same scale");
+      return Vec3{1.0f};
+    }
+    fail(*p, fmt::format("expected a colour, found type '{}'", p->type));
+  }
+  std::optional<std::string> texture(const std::string& name) const {
+    const Param* p = find(name);
+    if (!p || p->type != "texture") return std::nullopt;
+    if (p->strings.empty()) fail(*p, "expected a texture name");
+    return p->strings[0];
+  }
+  // One warning per parameter no reader looked at.
+  void warnUnused() const {
+    for (const Param& p : params_)
+      if (!p.used) warn(p, fmt::format("parameter '{}' is not supported; ignored", p.name));
+  }
+  [[noreturn]] void fail(const Param& p, const std::string& what) const {
+    throw InputError(fmt::format("{}:{}: {} '{}': {}", file_, p.line, directive_, p.name, what));
+  }
+  void warn(const Param& p, const std::string& what) const {
+    if (warnings_)
+      warnings_->push_back(fmt::format("{}:{}: {}: {}", file_, p.line, directive_, what));
+  }
+
+ private:
+  std::vector<Param> params_;
+  std::string directive_, file_;
+  std::vector<std::string>* warnings_;
+};
+
+json toJson(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
+
+Transform fromColumnMajor(const std::vector<double>& v) {
+  Matrix4 m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m.m[r][c] = float(v[size_t(c) * 4 + r]);
+  Matrix4 inv;
+  if (!m.inverse(&inv)) throw std::invalid_argument("singular");
+  return {m, inv};
+}
+
+json transformJson(const Transform& t) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r)
+    rows.push_back(json::array(
+        {t.matrix().m[r][0], t.matrix().m[r][1], t.matrix().m[r][2], t.matrix().m[r][3]}));
+  return json::array({json{{"matrix", rows}}});
+}
+
+float roughnessToAlpha(const Params& ps, const char* type) {
+  double u = ps.number("roughness", -1), v = u;
+  if (u < 0) {
+    u = ps.number("uroughness", 0), v = ps.number("vroughness", 0);
+    if (u != v && ps.find("uroughness"))
+      ps.warn(*ps.find("uroughness"),
+              fmt::format("anisotropic roughness of {} is stood in for by the mean", type));
+  }
+  const double r = 0.5 * (u + v);
+  // pbrt-v4 maps "roughness" to the microfacet α by a square root unless told not to.
+  return float(ps.boolean("remaproughness", true) ? std::sqrt(std::max(0.0, r)) : r);
+}
+
+// ---- The importer: pbrt's graphics state, written out as Kousen JSON.
+
+class Importer {
+ public:
+  Importer(fs::path root, std::vector<std::string>* warnings)
+      : root_(std::move(root)), warnings_(warnings) {}
+
+  void parseFile(const fs::path& file, int depth) {
+    if (depth > 32)
+      throw InputError(fmt::format("{}: includes nest deeper than 32 (a cycle?)", file.string()));
+    checkReadableFile(file, "pbrt scene");
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    const std::string name = file.string();
+    const std::vector<Token> tokens = tokenize(buffer.str(), name);
+    size_t i = 0;
+    while (i < tokens.size()) directive(tokens, i, file, depth);
+  }
+
+  json result() {
+    if (!camera_.is_object()) camera_ = cameraJson(Transform(), Params({}, "Camera", "", nullptr));
+    json scene{{"camera", camera_},
+               {"image", image_},
+               {"render", render_},
+               {"background", toJson(background_)},
+               {"objects", objects_}};
+    if (!meshes_.empty()) scene["meshes"] = meshes_;
+    if (!lights_.empty()) scene["lights"] = lights_;
+    if (!environment_.is_null()) scene["environment"] = environment_;
+    return scene;
+  }
+
+ private:
+  struct State {
+    Transform ctm;
+    bool reverse = false;
+    json material = json{{"diffuse", 0.5}};
+    json areaLight;  // null, or {"L": rgb, "twosided": bool}
+  };
+
+  [[noreturn]] void fail(const fs::path& file, int line, const std::string& what) const {
+    throw InputError(fmt::format("{}:{}: {}", file.string(), line, what));
+  }
+  void warn(const fs::path& file, int line, const std::string& what) {
+    if (warnings_) warnings_->push_back(fmt::format("{}:{}: {}", file.string(), line, what));
+  }
+
+  static std::string needString(const std::vector<Token>& t, size_t& i, const fs::path& file,
+                                const std::string& directive) {
+    if (i >= t.size() || t[i].kind != Token::Kind::kString)
+      throw InputError(fmt::format("{}:{}: {} expects a quoted name", file.string(),
+                                   i < t.size() ? t[i].line : t.back().line, directive));
+    return t[i++].text;
+  }
+  static std::vector<double> needNumbers(const std::vector<Token>& t, size_t& i, size_t count,
+                                         const fs::path& file, const std::string& directive) {
+    const bool bracketed = i < t.size() && t[i].kind == Token::Kind::kOpen;
+    if (bracketed) ++i;
+    std::vector<double> v;
+    for (; v.size() < count; ++i) {
+      if (i >= t.size() || t[i].kind != Token::Kind::kWord)
+        throw InputError(fmt::format("{}:{}: {} expects {} numbers", file.string(),
+                                     i < t.size() ? t[i].line : t.back().line, directive, count));
+      v.push_back(parseNumber(t[i], file));
+    }
+    if (bracketed) {
+      if (i >= t.size() || t[i].kind != Token::Kind::kClose)
+        throw InputError(fmt::format("{}:{}: {} expects ']' after {} numbers", file.string(),
+                                     t[i - 1].line, directive, count));
+      ++i;
+    }
+    return v;
+  }
+  static double parseNumber(const Token& t, const fs::path& file) {
+    char* end = nullptr;
+    const double v = std::strtod(t.text.c_str(), &end);
+    if (t.text.empty() || *end != 0 || !std::isfinite(v))
+      throw InputError(fmt::format("{}:{}: '{}' is not a number", file.string(), t.line, t.text));
+    return v;
+  }
+
+  Params readParams(const std::vector<Token>& t, size_t& i, const fs::path& file,
+                    const std::string& directive) {
+    std::vector<Param> params;
+    while (i < t.size() && t[i].kind == Token::Kind::kString) {
+      Param p;
+      p.line = t[i].line;
+      std::istringstream decl(t[i].text);
+      decl >> p.type >> p.name;
+      if (p.name.empty())
+        fail(file, p.line,
+             fmt::format("{}: expected a parameter \"type name\", found \"{}\"", directive,
+                         t[i].text));
+      if (p.type == "point") p.type = "point3";
+      if (p.type == "normal") p.type = "normal3";
+      if (p.type == "vector") p.type = "vector3";
+      ++i;
+      auto value = [&](const Token& v) {
+        if (v.kind == Token::Kind::kString)
+          p.strings.push_back(v.text);
+        else if (v.text == "true" || v.text == "false")
+          p.bools.push_back(v.text == "true");
+        else
+          p.numbers.push_back(parseNumber(v, file));
+      };
+      if (i < t.size() && t[i].kind == Token::Kind::kOpen) {
+        for (++i; i < t.size() && t[i].kind != Token::Kind::kClose; ++i) {
+          if (t[i].kind == Token::Kind::kOpen) fail(file, t[i].line, "nested '['");
+          value(t[i]);
+        }
+        if (i >= t.size()) fail(file, p.line, fmt::format("'{}': the list is not closed", p.name));
+        ++i;
+      } else if (i < t.size() && t[i].kind != Token::Kind::kClose) {
+        value(t[i++]);
+      } else {
+        fail(file, p.line, fmt::format("'{}' has no value", p.name));
+      }
+      if (p.type == "bool" && !p.strings.empty())
+        for (const std::string& s : p.strings) p.bools.push_back(s == "true");
+      params.push_back(std::move(p));
+    }
+    return Params(std::move(params), directive, file.string(), warnings_);
+  }
+
+  void directive(const std::vector<Token>& t, size_t& i, const fs::path& file, int depth) {
+    const Token& d = t[i++];
+    if (d.kind != Token::Kind::kWord)
+      fail(file, d.line, fmt::format("expected a directive, found '{}'", d.text));
+    const std::string& name = d.text;
+    State& s = states_.back();
+    auto concat = [&](const Transform& m) { s.ctm = m.then(s.ctm); };
+    if (name == "Translate") {
+      const auto v = needNumbers(t, i, 3, file, name);
+      concat(Transform::translate({float(v[0]), float(v[1]), float(v[2])}));
+    } else if (name == "Scale") {
+      const auto v = needNumbers(t, i, 3, file, name);
+      if (v[0] == 0 || v[1] == 0 || v[2] == 0) fail(file, d.line, "Scale by zero");
+      concat(Transform::scale({float(v[0]), float(v[1]), float(v[2])}));
+    } else if (name == "Rotate") {
+      const auto v = needNumbers(t, i, 4, file, name);
+      const Vec3 axis{float(v[1]), float(v[2]), float(v[3])};
+      if (!(length(axis) > 0)) fail(file, d.line, "Rotate about the zero vector");
+      concat(Transform::rotate(axis, float(v[0])));
+    } else if (name == "LookAt") {
+      const auto v = needNumbers(t, i, 9, file, name);
+      concat(lookAt({float(v[0]), float(v[1]), float(v[2])},
+                    {float(v[3]), float(v[4]), float(v[5])},
+                    {float(v[6]), float(v[7]), float(v[8])}, file, d.line));
+    } else if (name == "Transform" || name == "ConcatTransform") {
+      const auto v = needNumbers(t, i, 16, file, name);
+      Transform m;
+      try {
+        m = fromColumnMajor(v);
+      } catch (const std::invalid_argument&) {
+        fail(file, d.line, fmt::format("{}: the matrix is singular", name));
+      }
+      if (name == "Transform")
+        s.ctm = m;
+      else
+        concat(m);
+    } else if (name == "Identity") {
+      s.ctm = Transform();
+    } else if (name == "CoordinateSystem") {
+      namedFrames_[needString(t, i, file, name)] = s.ctm;
+    } else if (name == "CoordSysTransform") {
+      const std::string frame = needString(t, i, file, name);
+      if (frame == "camera")
+        s.ctm = cameraFromWorld_.inverse();
+      else if (auto it = namedFrames_.find(frame); it != namedFrames_.end())
+        s.ctm = it->second;
+      else
+        fail(file, d.line, fmt::format("no coordinate system named '{}'", frame));
+    } else if (name == "ReverseOrientation") {
+      s.reverse = !s.reverse;
+    } else if (name == "AttributeBegin" || name == "TransformBegin") {
+      states_.push_back(s);
+      transformOnly_.push_back(name == "TransformBegin");
+    } else if (name == "AttributeEnd" || name == "TransformEnd") {
+      if (states_.size() <= 1) fail(file, d.line, fmt::format("{} without a Begin", name));
+      const State inner = states_.back();
+      states_.pop_back();
+      if (transformOnly_.back()) {  // TransformEnd restores only the transform
+        const Transform ctm = states_.back().ctm;
+        states_.back() = inner;
+        states_.back().ctm = ctm;
+      }
+      transformOnly_.pop_back();
+    } else if (name == "WorldBegin") {
+      namedFrames_["world"] = Transform();
+      s.ctm = Transform();
+    } else if (name == "WorldEnd") {
+    } else if (name == "Camera") {
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      if (type != "perspective")
+        warn(file, d.line,
+             fmt::format("Camera \"{}\" is stood in for by a perspective camera", type));
+      cameraFromWorld_ = s.ctm;
+      namedFrames_["camera"] = s.ctm.inverse();
+      cameraParams_ = std::make_shared<Params>(ps);  // the film may come later and change it
+      camera_ = cameraJson(s.ctm, ps);
+      ps.warnUnused();
+    } else if (name == "Film") {
+      needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      width_ = int(ps.number("xresolution", 1280)), height_ = int(ps.number("yresolution", 720));
+      image_["width"] = width_, image_["height"] = height_;
+      ps.find("filename");  // the output is named on the command line
+      if (camera_.is_object()) camera_ = cameraJson(cameraFromWorld_, *cameraParams_);
+      ps.warnUnused();
+    } else if (name == "Sampler") {
+      needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      image_["spp"] = int(ps.number("pixelsamples", 16));
+      ps.find("seed");
+      ps.warnUnused();
+    } else if (name == "PixelFilter") {
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      image_["filter"] = filterJson(type, ps, file, d.line);
+      ps.warnUnused();
+    } else if (name == "Integrator") {
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      if (type != "path" && type != "volpath")
+        warn(file, d.line,
+             fmt::format("Integrator \"{}\" is stood in for by the path tracer", type));
+      else if (type == "volpath")
+        warn(file, d.line,
+             "Integrator \"volpath\": participating media are ignored (path tracing)");
+      render_["integrator"] = "path";
+      render_["max_depth"] = int(ps.number("maxdepth", 5));
+      for (const char* quiet : {"regularize", "lightsampler"}) ps.find(quiet);
+      ps.warnUnused();
+    } else if (name == "Accelerator" || name == "ColorSpace" || name == "Option") {
+      if (name != "Option") needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      for (const char* quiet : {"maxnodeprims", "splitmethod"}) ps.find(quiet);
+      if (name != "Accelerator") warn(file, d.line, fmt::format("{} is ignored", name));
+    } else if (name == "MakeNamedMaterial") {
+      const std::string material = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      namedMaterials_[material] = materialJson(ps.string("type", ""), ps, file, d.line);
+      ps.warnUnused();
+    } else if (name == "Material") {
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      s.material = materialJson(type, ps, file, d.line);
+      ps.warnUnused();
+    } else if (name == "NamedMaterial") {
+      const std::string material = needString(t, i, file, name);
+      const auto it = namedMaterials_.find(material);
+      if (it == namedMaterials_.end())
+        fail(file, d.line, fmt::format("NamedMaterial \"{}\" was not made", material));
+      s.material = it->second;
+    } else if (name == "Texture") {
+      const std::string texture = needString(t, i, file, name);
+      const std::string kind = needString(t, i, file, name);
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      textures_[texture] = textureJson(type, kind, ps, file, d.line);
+      ps.warnUnused();
+    } else if (name == "AreaLightSource") {
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      if (type != "diffuse")
+        warn(file, d.line,
+             fmt::format("AreaLightSource \"{}\" is stood in for by \"diffuse\"", type));
+      const Vec3 l = ps.colour("L").value_or(Vec3{1.0f}) * float(ps.number("scale", 1));
+      s.areaLight = json{{"L", toJson(l)}, {"twosided", ps.boolean("twosided", false)}};
+      ps.warnUnused();
+    } else if (name == "LightSource") {
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      light(type, ps, s, file, d.line);
+      ps.warnUnused();
+    } else if (name == "Shape") {
+      const std::string type = needString(t, i, file, name);
+      Params ps = readParams(t, i, file, name);
+      shape(type, ps, s, file, d.line);
+      ps.warnUnused();
+    } else if (name == "ObjectBegin") {
+      const std::string object = needString(t, i, file, name);
+      if (currentObject_) fail(file, d.line, "ObjectBegin inside another object");
+      states_.push_back(s);
+      transformOnly_.push_back(false);
+      objectParts_[object];  // defined, even if empty
+      currentObject_ = object;
+    } else if (name == "ObjectEnd") {
+      if (!currentObject_) fail(file, d.line, "ObjectEnd without ObjectBegin");
+      currentObject_.reset();
+      states_.pop_back();
+      transformOnly_.pop_back();
+    } else if (name == "ObjectInstance") {
+      const std::string object = needString(t, i, file, name);
+      const auto it = objectParts_.find(object);
+      if (it == objectParts_.end())
+        fail(file, d.line, fmt::format("no object named \"{}\"", object));
+      for (const json& part : it->second) {
+        if (part.value("type", "") == "mesh") {
+          objects_.push_back(
+              json{{"type", "instance"}, {"of", part["of"]}, {"transform", transformJson(s.ctm)}});
+        } else {
+          warn(file, d.line, "an instanced sphere is placed without the instance's transform");
+          objects_.push_back(part);
+        }
+      }
+    } else if (name == "Include" || name == "Import") {
+      const fs::path included = file.parent_path() / needString(t, i, file, name);
+      parseFile(included, depth + 1);
+    } else if (name == "MakeNamedMedium" || name == "Attribute") {
+      needString(t, i, file, name);
+      readParams(t, i, file, name);
+      warn(file, d.line, fmt::format("{} is not supported; ignored", name));
+    } else if (name == "MediumInterface") {
+      needString(t, i, file, name);
+      if (i < t.size() && t[i].kind == Token::Kind::kString) ++i;
+      warn(file, d.line, "MediumInterface is not supported; media are ignored");
+    } else if (name == "ActiveTransform" || name == "TransformTimes") {
+      if (name == "ActiveTransform")
+        ++i;
+      else
+        needNumbers(t, i, 2, file, name);
+      warn(file, d.line, fmt::format("{} (motion blur) is not supported; ignored", name));
+    } else {
+      fail(file, d.line, fmt::format("unknown directive '{}'", name));
+    }
+  }
+
+  // pbrt's LookAt: the camera frame (right = up × dir, a left-handed one) as camera-from-world.
+  Transform lookAt(const Vec3& eye, const Vec3& target, const Vec3& up, const fs::path& file,
+                   int line) {
+    const Vec3 dir = normalize(target - eye);
+    if (!(length(cross(normalize(up), dir)) > 0))
+      fail(file, line, "LookAt: the up vector is parallel to the view direction");
+    const Vec3 right = normalize(cross(normalize(up), dir)), newUp = cross(dir, right);
+    Matrix4 m = Matrix4::identity();
+    for (int r = 0; r < 3; ++r) {
+      m.m[r][0] = right[r], m.m[r][1] = newUp[r], m.m[r][2] = dir[r], m.m[r][3] = eye[r];
+    }
+    Matrix4 inv;
+    m.inverse(&inv);
+    return {inv, m};  // camera from world
+  }
+
+  json cameraJson(const Transform& cameraFromWorld, const Params& ps) {
+    const Transform w = cameraFromWorld.inverse();
+    const Vec3 eye = w.point({0, 0, 0});
+    const Vec3 x = normalize(w.vector({1, 0, 0})), y = normalize(w.vector({0, 1, 0})),
+               z = normalize(w.vector({0, 0, 1}));
+    json c{{"eye", toJson(eye)}, {"view", toJson(z)}, {"up", toJson(y)}};
+    // pbrt's fov spans the shorter image side.
+    const double fov = ps.number("fov", 90) * std::numbers::pi / 180;
+    const double aspect = double(width_) / height_;
+    double top = std::tan(fov / 2), right = top * aspect;
+    if (aspect < 1) right = std::tan(fov / 2), top = right / aspect;
+    if (auto sw = ps.numbers("screenwindow"); sw.size() == 4) {
+      const double scale = std::tan(fov / 2);
+      c["screen"] = json{{"left", sw[0] * scale},
+                         {"right", sw[1] * scale},
+                         {"bottom", sw[2] * scale},
+                         {"top", sw[3] * scale},
+                         {"distance", 1}};
+    } else {
+      c["screen"] =
+          json{{"left", -right}, {"right", right}, {"bottom", -top}, {"top", top}, {"distance", 1}};
+    }
+    // Kousen's image right is view × up; pbrt's is the camera's +x. A left-handed camera frame
+    // (LookAt's) has them opposite: the window is mirrored to show pbrt's image.
+    if (dot(cross(z, y), x) < 0) std::swap(c["screen"]["left"], c["screen"]["right"]);
+    if (auto r = ps.number("lensradius", 0); r > 0) {
+      c["aperture"] = r;
+      c["focus_distance"] = ps.number("focaldistance", 1e6);
+    }
+    ps.find("frameaspectratio");
+    return c;
+  }
+
+  json filterJson(const std::string& type, const Params& ps, const fs::path& file, int line) {
+    const std::map<std::string, std::pair<std::string, double>> kinds = {
+        {"box", {"box", 0.5}},
+        {"triangle", {"tent", 2}},
+        {"gaussian", {"gaussian", 1.5}},
+        {"mitchell", {"mitchell", 2}}};
+    auto it = kinds.find(type);
+    if (it == kinds.end()) {
+      warn(file, line, fmt::format("PixelFilter \"{}\" is stood in for by \"gaussian\"", type));
+      it = kinds.find("gaussian");
+    }
+    const double rx = ps.number("xradius", it->second.second),
+                 ry = ps.number("yradius", it->second.second);
+    if (rx != ry) warn(file, line, "PixelFilter: different x and y radii; their mean is used");
+    for (const char* quiet : {"sigma", "B", "C", "tau"}) ps.find(quiet);
+    return json{{"type", it->second.first}, {"radius", 0.5 * (rx + ry)}};
+  }
+
+  // A colour parameter or a texture of one, as the keys of a Kousen material.
+  void colourOrTexture(const Params& ps, const std::string& param, Vec3 fallback, json& m,
+                       const fs::path& file, int line) {
+    if (auto tex = ps.texture(param)) {
+      const auto it = textures_.find(*tex);
+      if (it == textures_.end()) fail(file, line, fmt::format("no texture named \"{}\"", *tex));
+      if (it->second.contains("constant"))
+        m["diffuse"] = it->second["constant"];
+      else
+        m["texture"] = it->second;
+      return;
+    }
+    m["diffuse"] = toJson(ps.colour(param).value_or(fallback));
+  }
+
+  json materialJson(const std::string& type, const Params& ps, const fs::path& file, int line) {
+    json m;
+    if (ps.find("normalmap")) warn(file, line, "normal maps are not supported; ignored");
+    if (ps.find("displacement")) warn(file, line, "displacement is not supported; ignored");
+    if (type == "diffuse") {
+      colourOrTexture(ps, "reflectance", Vec3{0.5f}, m, file, line);
+    } else if (type == "coateddiffuse") {
+      colourOrTexture(ps, "reflectance", Vec3{0.5f}, m, file, line);
+      m["coat"] = json{{"ior", ps.number("eta", 1.5)},
+                       {"roughness", roughnessToAlpha(ps, "coateddiffuse")}};
+      for (const char* quiet : {"thickness", "maxdepth", "nsamples", "g", "albedo"}) ps.find(quiet);
+    } else if (type == "conductor") {
+      m["diffuse"] = 0;
+      if (auto r = ps.colour("reflectance")) {
+        m["reflect"] = toJson(min(*r, Vec3{1.0f}));
+      } else {
+        m["eta"] = toJson(ps.colour("eta").value_or(Vec3{0.200f, 0.924f, 1.102f}));
+        m["k"] = toJson(ps.colour("k").value_or(Vec3{3.912f, 2.452f, 2.142f}));
+      }
+      m["roughness"] = std::min(1.0f, roughnessToAlpha(ps, "conductor"));
+    } else if (type == "dielectric" || type == "thindielectric") {
+      const Vec3 eta = ps.colour("eta").value_or(Vec3{1.5f});
+      if (type == "thindielectric")
+        warn(file, line,
+             "\"thindielectric\" is stood in for by a dielectric of index 1 (see-through)");
+      m = json{{"diffuse", 0},
+               {"transmit", 1},
+               {"ior", type == "thindielectric" ? 1.0f : eta.y},
+               {"roughness", std::min(1.0f, roughnessToAlpha(ps, "dielectric"))}};
+    } else if (type == "interface" || type.empty() || type == "none") {
+      m = json{{"diffuse", 0}, {"transparency", 1}};
+    } else if (type == "diffusetransmission") {
+      warn(file, line, "\"diffusetransmission\" is stood in for by its diffuse reflection");
+      colourOrTexture(ps, "reflectance", Vec3{0.25f}, m, file, line);
+      ps.find("transmittance");
+    } else {
+      warn(file, line, fmt::format("material \"{}\" is stood in for by grey diffuse 0.5", type));
+      m["diffuse"] = 0.5;
+      for (const char* quiet : {"materials", "amount", "reflectance", "roughness"}) ps.find(quiet);
+    }
+    ps.find("type");
+    return m;
+  }
+
+  json textureJson(const std::string& type, const std::string& kind, const Params& ps,
+                   const fs::path& file, int line) {
+    if (kind == "float") {
+      warn(file, line, "float textures are not supported; materials use their constant values");
+      for (const char* quiet :
+           {"filename", "value", "tex1", "tex2", "uscale", "vscale", "tex", "scale"})
+        ps.find(quiet);
+      return json{{"constant", toJson(Vec3{0.5f})}};
+    }
+    auto constantOf = [&](const std::string& param, float fallback) {
+      if (auto tex = ps.texture(param)) {
+        const auto it = textures_.find(*tex);
+        if (it != textures_.end() && it->second.contains("constant")) return it->second["constant"];
+        warn(file, line,
+             fmt::format("'{}': a texture here is stood in for by {}", param, fallback));
+        return toJson(Vec3{fallback});
+      }
+      return toJson(ps.colour(param).value_or(Vec3{fallback}));
+    };
+    if (type == "imagemap") {
+      const std::string name = ps.string("filename", "");
+      if (name.empty()) fail(file, line, "imagemap: no \"string filename\"");
+      const fs::path path = file.parent_path() / name;
+      // A missing or unreadable picture only changes a surface's colour: it stands in as grey.
+      std::string ext = path.extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
+      const bool readable = ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".exr" ||
+                            ext == ".pfm" || ext == ".hdr" || ext == ".tga";
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec) || !readable) {
+        warn(file, line,
+             fmt::format("imagemap: '{}' {}; stood in for by grey 0.5", path.string(),
+                         readable ? "does not exist" : "is not in a format Kousen reads"));
+        for (const char* quiet : {"scale", "invert", "filter", "encoding", "wrap", "maxanisotropy"})
+          ps.find(quiet);
+        return json{{"constant", toJson(Vec3{0.5f})}};
+      }
+      if (ps.number("scale", 1) != 1) warn(file, line, "imagemap: 'scale' is ignored");
+      if (ps.boolean("invert", false)) warn(file, line, "imagemap: 'invert' is ignored");
+      for (const char* quiet : {"filter", "encoding", "wrap", "maxanisotropy"}) ps.find(quiet);
+      return json{{"type", "image"}, {"file", relative(path)}};
+    }
+    if (type == "checkerboard") {
+      const double u = ps.number("uscale", 1), v = ps.number("vscale", 1);
+      if (u != v) warn(file, line, "checkerboard: different u and v scales; their mean is used");
+      if (ps.number("dimension", 2) != 2) warn(file, line, "checkerboard: only 2D is supported");
+      return json{{"type", "checker"},
+                  {"scale", 0.5 * (u + v)},
+                  {"colours", json::array({constantOf("tex1", 1), constantOf("tex2", 0)})}};
+    }
+    if (type == "constant") return json{{"constant", constantOf("value", 1)}};
+    if (type == "scale") {
+      const json a = constantOf("tex", 1), b = constantOf("scale", 1);
+      return json{{"constant", json::array({float(a[0]) * float(b[0]), float(a[1]) * float(b[1]),
+                                            float(a[2]) * float(b[2])})}};
+    }
+    warn(file, line, fmt::format("texture \"{}\" is stood in for by grey 0.5", type));
+    return json{{"constant", toJson(Vec3{0.5f})}};
+  }
+
+  void light(const std::string& type, const Params& ps, const State& s, const fs::path& file,
+             int line) {
+    const float scale = float(ps.number("scale", 1));
+    auto point = [&](const char* name, Vec3 fallback) {
+      const auto v = ps.numbers(name);
+      return v.size() == 3 ? Vec3{float(v[0]), float(v[1]), float(v[2])} : fallback;
+    };
+    if (ps.find("power"))
+      warn(file, line, "'power' is not supported; the light keeps its own scale");
+    if (type == "point") {
+      lights_.push_back(json{{"type", "point"},
+                             {"position", toJson(s.ctm.point(point("from", {})))},
+                             {"intensity", toJson(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
+                             {"attenuation", {0, 0, 1}}});
+    } else if (type == "spot") {
+      const Vec3 from = point("from", {}), to = point("to", {0, 0, 1});
+      const double angle = ps.number("coneangle", 30), delta = ps.number("conedelta", 5);
+      lights_.push_back(json{{"type", "spot"},
+                             {"position", toJson(s.ctm.point(from))},
+                             {"direction", toJson(s.ctm.vector(to - from))},
+                             {"intensity", toJson(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
+                             {"angle", angle},
+                             {"inner_angle", std::max(0.0, angle - delta)},
+                             {"attenuation", {0, 0, 1}}});
+    } else if (type == "distant") {
+      const Vec3 from = point("from", {}), to = point("to", {0, 0, 1});
+      lights_.push_back(json{{"type", "directional"},
+                             {"direction", toJson(s.ctm.vector(to - from))},
+                             {"intensity", toJson(ps.colour("L").value_or(Vec3{1.0f}) * scale)}});
+    } else if (type == "infinite") {
+      const std::string name = ps.string("filename", "");
+      if (!name.empty()) {  // pbrt-v4's equal-area square map, placed by the CTM
+        const fs::path path = file.parent_path() / name;
+        std::error_code ec;
+        if (!fs::is_regular_file(path, ec))
+          fail(file, line, fmt::format("infinite: cannot read '{}'", path.string()));
+        environment_ = json{{"file", relative(path)},
+                            {"scale", scale},
+                            {"mapping", "equal-area"},
+                            {"transform", transformJson(s.ctm)}};
+      } else {
+        background_ = ps.colour("L").value_or(Vec3{1.0f}) * scale;
+      }
+      if (ps.find("illuminance")) warn(file, line, "infinite: 'illuminance' is ignored");
+    } else {
+      warn(file, line, fmt::format("LightSource \"{}\" is not supported; left out", type));
+      for (const char* quiet : {"I", "L", "from", "to", "filename", "fov"}) ps.find(quiet);
+    }
+  }
+
+  // The material of a shape: the current one, emitting if an area light is active.
+  json shapeMaterial(const State& s, bool backFront) const {
+    json m = s.material;
+    if (!s.areaLight.is_null()) {
+      m["emission"] = s.areaLight["L"];
+      m["emission_sides"] = s.areaLight["twosided"].get<bool>() ? "both"
+                            : backFront                         ? "back"
+                                                                : "front";
+    }
+    return m;
+  }
+
+  void addShape(json object) {
+    if (currentObject_) {
+      auto& parts = objectParts_[*currentObject_];
+      if (object["type"] == "mesh") {
+        const std::string def = fmt::format("{}#{}", *currentObject_, parts.size());
+        object.erase("type");
+        meshes_[def] = object;
+        parts.push_back(json{{"type", "mesh"}, {"of", def}});
+      } else {
+        parts.push_back(object);
+      }
+      return;
+    }
+    objects_.push_back(std::move(object));
+  }
+
+  // A triangle mesh under the current transform. pbrt's front (where an area light emits) is
+  // the side of the shading normals when there are normals, else of the winding, flipped by
+  // ReverseOrientation (Kousen's loader keeps the winding's side through mirroring transforms, as
+  // pbrt does): "face_normals" and "reverse_winding" tell the loader so.
+  void addMesh(const std::vector<Vec3>& p, const std::vector<uint32_t>& idx,
+               const std::vector<Vec3>& n, const std::vector<double>& uv, const State& s,
+               const fs::path& file, int line) {
+    for (uint32_t k : idx)
+      if (k >= p.size())
+        fail(file, line, fmt::format("index {} is out of range: {} vertices", k, p.size()));
+    json positions = json::array(), normals = json::array();
+    for (const Vec3& v : p) positions.insert(positions.end(), {v.x, v.y, v.z});
+    for (const Vec3& v : n) normals.insert(normals.end(), {v.x, v.y, v.z});
+    json mesh{{"type", "mesh"}, {"positions", positions}, {"indices", idx}};
+    if (!n.empty()) mesh["normals"] = normals;
+    if (!uv.empty()) mesh["uvs"] = uv;
+    addShape(placed(std::move(mesh), s));
+  }
+
+  // A mesh object's transform, orientation and material.
+  json placed(json mesh, const State& s) const {
+    if (!s.ctm.isIdentity()) mesh["transform"] = transformJson(s.ctm);
+    mesh["face_normals"] = true;
+    if (s.reverse) mesh["reverse_winding"] = true;
+    mesh["material"] = shapeMaterial(s, false);
+    return mesh;
+  }
+
+  static std::vector<Vec3> vectors(const std::vector<double>& v, const Params& ps,
+                                   const char* name) {
+    if (v.size() % 3) ps.fail(*ps.find(name), "expected a multiple of 3 numbers");
+    std::vector<Vec3> out;
+    for (size_t i = 0; i + 2 < v.size(); i += 3)
+      out.push_back({float(v[i]), float(v[i + 1]), float(v[i + 2])});
+    return out;
+  }
+
+  void shape(const std::string& type, const Params& ps, const State& s, const fs::path& file,
+             int line) {
+    if (ps.find("alpha")) warn(file, line, "'alpha' (cut-outs) is not supported; ignored");
+    if (type == "trianglemesh" || type == "bilinearmesh" || type == "loopsubdiv") {
+      const std::vector<Vec3> p = vectors(ps.numbers("P"), ps, "P");
+      std::vector<double> rawIdx = ps.numbers("indices");
+      if (rawIdx.empty() && p.size() == 3 && type == "trianglemesh") rawIdx = {0, 1, 2};
+      std::vector<uint32_t> idx;
+      for (double k : rawIdx) {
+        if (!(k >= 0) || k != std::floor(k)) fail(file, line, fmt::format("bad index {}", k));
+        idx.push_back(uint32_t(k));
+      }
+      if (type == "bilinearmesh") {  // each patch's four corners as two triangles
+        if (idx.empty() && p.size() == 4) idx = {0, 1, 2, 3};
+        if (idx.size() % 4) fail(file, line, "bilinearmesh: indices come in fours");
+        std::vector<uint32_t> tri;
+        for (size_t q = 0; q < idx.size(); q += 4)
+          tri.insert(tri.end(), {idx[q], idx[q + 1], idx[q + 3], idx[q], idx[q + 3], idx[q + 2]});
+        idx = tri;
+        warn(file, line, "bilinearmesh: each patch is rendered as two flat triangles");
+      }
+      if (type == "loopsubdiv") {
+        warn(file, line, "loopsubdiv: the control mesh is rendered without subdivision");
+        ps.find("levels");
+      }
+      if (idx.size() % 3) fail(file, line, "the number of indices is not a multiple of 3");
+      std::vector<Vec3> n = ps.find("N") ? vectors(ps.numbers("N"), ps, "N") : std::vector<Vec3>{};
+      std::vector<double> uv = ps.numbers("uv");
+      if (uv.empty()) uv = ps.numbers("st");
+      if (!n.empty() && n.size() != p.size()) {
+        warn(file, line, "the normals do not match the vertices; ignored");
+        n.clear();
+      }
+      if (!uv.empty() && uv.size() != 2 * p.size()) {
+        warn(file, line, "the uv coordinates do not match the vertices; ignored");
+        uv.clear();
+      }
+      for (const char* quiet : {"S", "faceIndices"}) ps.find(quiet);
+      addMesh(p, idx, n, uv, s, file, line);
+    } else if (type == "plymesh") {
+      const std::string name = ps.string("filename", "");
+      if (name.empty()) fail(file, line, "plymesh: no \"string filename\"");
+      const fs::path path = file.parent_path() / name;
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec))
+        fail(file, line, fmt::format("plymesh: cannot read '{}'", path.string()));
+      if (ps.find("displacement")) warn(file, line, "plymesh: displacement is ignored");
+      addShape(placed(json{{"type", "mesh"}, {"file", relative(path)}}, s));
+    } else if (type == "sphere") {
+      const float r = float(ps.number("radius", 1));
+      if (ps.find("zmin") || ps.find("zmax") || ps.find("phimax"))
+        warn(file, line, "a partial sphere (zmin, zmax, phimax) is rendered whole");
+      const Vec3 c = s.ctm.point({0, 0, 0});
+      const float sx = length(s.ctm.vector({1, 0, 0})), sy = length(s.ctm.vector({0, 1, 0})),
+                  sz = length(s.ctm.vector({0, 0, 1}));
+      if (std::abs(sx - sy) > 1e-4f * sx || std::abs(sx - sz) > 1e-4f * sx)
+        warn(file, line, "a non-uniformly scaled sphere is rendered round (mean scale)");
+      addShape(json{{"type", "sphere"},
+                    {"center", toJson(c)},
+                    {"radius", r * (sx + sy + sz) / 3},
+                    {"material", shapeMaterial(s, s.reverse)}});
+    } else if (type == "disk") {
+      const float r = float(ps.number("radius", 1)), h = float(ps.number("height", 0));
+      if (ps.number("innerradius", 0) > 0) warn(file, line, "disk: 'innerradius' is ignored");
+      if (ps.find("phimax")) warn(file, line, "disk: 'phimax' is ignored");
+      constexpr int kSegments = 64;
+      std::vector<Vec3> p{{0, 0, h}};
+      std::vector<uint32_t> idx;
+      for (int k = 0; k < kSegments; ++k) {
+        const float a = 2 * std::numbers::pi_v<float> * float(k) / kSegments;
+        p.push_back({r * std::cos(a), r * std::sin(a), h});
+        idx.insert(idx.end(), {0u, uint32_t(1 + k), uint32_t(1 + (k + 1) % kSegments)});
+      }
+      warn(file, line, fmt::format("disk: rendered as {} triangles", kSegments));
+      addMesh(p, idx, {}, {}, s, file, line);
+    } else {
+      warn(file, line, fmt::format("Shape \"{}\" is not supported; left out", type));
+      for (const char* quiet : {"radius", "P", "filename", "indices"}) ps.find(quiet);
+    }
+  }
+
+  std::string relative(const fs::path& path) const {
+    return fs::path(path).lexically_relative(root_).generic_string();
+  }
+
+ private:
+  fs::path root_;
+  std::vector<std::string>* warnings_;
+  std::map<std::string, std::vector<json>> objectParts_;  // ObjectBegin's shapes
+  std::vector<State> states_{State{}};
+  std::vector<bool> transformOnly_;
+  std::map<std::string, json> namedMaterials_, textures_;
+  std::map<std::string, Transform> namedFrames_;
+  std::optional<std::string> currentObject_;
+  Transform cameraFromWorld_;
+  std::shared_ptr<Params> cameraParams_;
+  int width_ = 1280, height_ = 720;
+  json camera_, image_ = json{{"width", 1280}, {"height", 720}, {"spp", 16}},
+                render_ = json{{"integrator", "path"}, {"max_depth", 5}};
+  json objects_ = json::array(), lights_ = json::array(), meshes_ = json::object(), environment_;
+  Vec3 background_{0.0f};
+};
+
+}  // namespace
+
+json importPbrt(const fs::path& file, std::vector<std::string>* warnings) {
+  Importer importer(file.parent_path(), warnings);
+  importer.parseFile(file, 0);
+  return importer.result();
+}
+
+}  // namespace kousen
