@@ -43,6 +43,7 @@ find_package(fmt REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
+find_package(pugixml REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -2,12 +2,12 @@
 # Builds the libFuzzer targets with clang (AddressSanitizer + UndefinedBehaviorSanitizer) and
 # runs each for SECONDS (default 20), seeded from scenes/ and ../shared/data where present.
 # A crash leaves its input in build-fuzz/crashes/ and fails the script.
-#   ./scripts/fuzz.sh [SECONDS] [TARGET...]     (targets: scene obj ply gltf rays image pbrt)
+#   ./scripts/fuzz.sh [SECONDS] [TARGET...]     (targets: scene obj ply gltf rays image pbrt mitsuba)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
-targets=${*:-scene obj ply gltf rays image pbrt}
+targets=${*:-scene obj ply gltf rays image pbrt mitsuba}
 ./scripts/setup.sh
 CC=clang CXX=clang++ KOUSEN_BUILD_DIR=build-fuzz ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DKOUSEN_FUZZ=ON -DKOUSEN_SANITIZE=address,undefined -DKOUSEN_BUILD_TESTS=OFF -DKOUSEN_BUILD_BENCH=OFF
@@ -22,6 +22,7 @@ seed() {  # target -> seed corpus folder
          printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$dir/tri.ply" ;;
     gltf) cp scenes/models/*.gltf "$dir" ;;
     pbrt) cp scenes/pbrt/*.pbrt "$dir" ;;
+    mitsuba) cp scenes/mitsuba/*.xml "$dir" ;;
     rays) ./build-fuzz/kousen rays scenes/models/cornell_box.obj --kind primary -n 4 -o "$dir/four.rays" 2>/dev/null || true ;;
     image) printf '\x02PF\n2 1\n-1.0\n' > "$dir/a.pfm"; head -c 24 /dev/zero >> "$dir/a.pfm"
            { printf '\x00'; cat docs/images/01-hitmask.png; } > "$dir/b.png"

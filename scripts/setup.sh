@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev libfmt-dev
-  libtbb-dev libopenexr-dev libpng-dev libjpeg-dev
+  libtbb-dev libopenexr-dev libpng-dev libjpeg-dev libpugixml-dev
   clang-format
   clang libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (part of CI)
 )

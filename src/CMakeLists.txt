@@ -25,7 +25,9 @@ add_library(kousen_core
   kousen/scene/limits.cpp
   kousen/scene/error.cpp
   kousen/scene/json_node.cpp
+  kousen/scene/mitsuba_import.cpp
   kousen/scene/obj_reader.cpp
+  kousen/scene/import_common.cpp
   kousen/scene/pbrt_import.cpp
   kousen/scene/ply_reader.cpp
   kousen/scene/gltf_reader.cpp
@@ -47,7 +49,7 @@ add_library(kousen_core
 target_include_directories(kousen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kousen_core
   PUBLIC nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG JPEG::JPEG)
+  PRIVATE TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG JPEG::JPEG pugixml::pugixml)
 if(KOUSEN_SANITIZE MATCHES "thread")
   target_compile_definitions(kousen_core PRIVATE KOUSEN_PARALLEL_STD_THREADS)
 endif()

@@ -30,6 +30,7 @@ add_executable(kousen_tests
   test_ply.cpp
   test_gltf.cpp
   test_pbrt_import.cpp
+  test_mitsuba_import.cpp
   test_ray_batch.cpp
   test_fuzz_regressions.cpp
 )

@@ -201,10 +201,11 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
 }
 
-// A pbrt-v4 scene renders directly, and `kousen convert` writes a Kousen scene (elsewhere:
-// its file paths re-anchored) that renders the same image bit for bit.
-TEST(Cli, PbrtScenesRenderAndConvertToTheSameImage) {
-  std::vector<std::string> scenes = {KOUSEN_SOURCE_DIR "/scenes/pbrt/spheres.pbrt"};
+// pbrt-v4 and Mitsuba 3 scenes render directly, and `kousen convert` writes a Kousen scene
+// (elsewhere: its file paths re-anchored) that renders the same image bit for bit.
+TEST(Cli, ImportedScenesRenderAndConvertToTheSameImage) {
+  std::vector<std::string> scenes = {KOUSEN_SOURCE_DIR "/scenes/pbrt/spheres.pbrt",
+                                     KOUSEN_SOURCE_DIR "/scenes/mitsuba/spheres.xml"};
   const fs::path shared = KOUSEN_SOURCE_DIR "/../shared/data/bitterli/veach-mis/scene-v4.pbrt";
   if (fs::is_regular_file(shared)) scenes.push_back(shared.string());  // with PLY files
   fs::create_directories(temp("kousen-converted"));

@@ -144,7 +144,7 @@ TEST(EqualAreaMap, HemispheresLandWhereTheTransformPutsThem) {
       square.at(x, y) = Rgb{
           std::abs((x + 0.5f) / 64 - 0.5f) + std::abs((y + 0.5f) / 64 - 0.5f) < 0.5f ? 1.0f : 0.0f};
   for (const Transform& worldFromLight : {Transform(), Transform::rotate({1, 0, 0}, -90)}) {
-    const Image e = equirectFromEqualArea(square, worldFromLight, 32);
+    const Image e = resampleToEquirect(square, EnvironmentLayout::kEqualArea, worldFromLight, 32);
     ASSERT_EQ(e.width, 64);
     const Transform lightFromWorld = worldFromLight.inverse();
     int checked = 0;

@@ -27,7 +27,8 @@ TEST(FuzzRegressions, EveryFoundInputIsHandled) {
         readPly(path);
       else if (path.extension() == ".obj")
         readObj(path);
-      else if (path.extension() == ".json")
+      else if (path.extension() == ".json" || path.extension() == ".pbrt" ||
+               path.extension() == ".xml")
         loadScene(path, nullptr);
       else if (path.extension() == ".rays")
         readRays(path);

@@ -156,6 +156,27 @@ TEST(PbrtImport, AreaLightsEmitOnThePbrtSide) {
   EXPECT_NEAR(seenFromBelow("\"bool twosided\" true"), 1, 1e-6f);
 }
 
+TEST(PbrtImport, ObjectInstancesPlaceTheirShapesAgain) {
+  // A one-triangle object placed twice: a mesh definition and two instances whose transforms
+  // are the CTMs at ObjectInstance; the object's own CTM stays with the definition.
+  const json scene = importText(R"(WorldBegin
+    ObjectBegin "tri"
+      Translate 0 0 1
+      Shape "trianglemesh" "point3 P" [ 0 0 0  1 0 0  0 1 0 ] "integer indices" [ 0 1 2 ]
+    ObjectEnd
+    ObjectInstance "tri"
+    Translate 5 0 0
+    ObjectInstance "tri")");
+  ASSERT_EQ(scene["meshes"].size(), 1u);
+  const json& def = scene["meshes"]["tri#0"];
+  EXPECT_FLOAT_EQ(def["transform"][0]["matrix"][2][3].get<float>(), 1);
+  ASSERT_EQ(scene["objects"].size(), 2u);
+  EXPECT_EQ(scene["objects"][0]["of"], "tri#0");
+  EXPECT_FLOAT_EQ(scene["objects"][1]["transform"][0]["matrix"][0][3].get<float>(), 5);
+  const Scene s = loadSceneFromJson(scene, "imported", fs::temp_directory_path(), nullptr);
+  EXPECT_EQ(s.shapes.size(), 3u);  // the mesh once, two instances
+}
+
 TEST(PbrtImport, IncludesResolveBesideTheFileAndCyclesAreRefused) {
   test::writeTemp("PbrtImport", "part.pbrt", "Shape \"sphere\" \"float radius\" [ 2 ]\n");
   const json scene = importText("WorldBegin\nInclude \"part.pbrt\"\n");
@@ -193,18 +214,7 @@ TEST(PbrtImport, SharedScenesRender) {
     if (entry.path().extension() != ".pbrt") continue;
     ++scenes;
     SCOPED_TRACE(entry.path().string());
-    std::vector<std::string> warnings;
-    json j = importPbrt(entry.path(), &warnings);
-    j["image"]["width"] = 24, j["image"]["height"] = 24, j["image"]["spp"] = 2;
-    const Scene s =
-        loadSceneFromJson(j, entry.path().string(), entry.path().parent_path(), &warnings);
-    const Image img = test::renderWith(s, PathIntegrator(s), 2).image;
-    double sum = 0;
-    for (const Rgb& p : img.pixels) {
-      ASSERT_TRUE(isFinite(p));
-      sum += luminance(p);
-    }
-    EXPECT_GT(sum, 0);
+    test::expectRendersLit(importPbrt(entry.path(), nullptr), entry.path());
   }
   EXPECT_GE(scenes, 4);
 }

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string>
 
+#include "kousen/render/path.h"
 #include "kousen/render/renderer.h"
 #include "kousen/render/whitted.h"
 #include "kousen/scene/scene_loader.h"
@@ -38,6 +39,21 @@ inline RenderResult renderWith(const Scene& scene, const Integrator& integrator,
 
 inline RenderResult renderWhitted(const Scene& scene, int threads = 1) {
   return renderWith(scene, WhittedIntegrator(scene), threads);
+}
+
+// An imported scene (JSON from an importer, read from `file`) rendered tiny (24², 2 spp) by the
+// path tracer: every pixel finite, something lit.
+inline void expectRendersLit(nlohmann::json scene, const std::filesystem::path& file) {
+  scene["image"]["width"] = 24, scene["image"]["height"] = 24, scene["image"]["spp"] = 2;
+  std::vector<std::string> warnings;
+  const Scene s = loadSceneFromJson(scene, file.string(), file.parent_path(), &warnings);
+  const Image img = renderWith(s, PathIntegrator(s), 2).image;
+  double sum = 0;
+  for (const Rgb& p : img.pixels) {
+    ASSERT_TRUE(isFinite(p));
+    sum += luminance(p);
+  }
+  EXPECT_GT(sum, 0);
 }
 
 }  // namespace kousen::test

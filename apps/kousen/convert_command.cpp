@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "exit_status.h"
+#include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/pbrt_import.h"
 #include "kousen/scene/scene_loader.h"
 #include "kousen/util/atomic_file.h"
@@ -37,10 +38,12 @@ void reanchorFiles(nlohmann::json& j, const fs::path& from, const fs::path& to) 
 int runConvert(const ConvertOptions& o) {
   return withExitStatus([&] {
     const fs::path in(o.scene), out(o.output);
-    if (sceneFormatOf(in, sceneFormatNamed(o.format)) != SceneFormat::kPbrt)
-      throw InputError(o.scene + ": convert reads pbrt-v4 scenes (.pbrt, or --format pbrt)");
+    const SceneFormat format = sceneFormatOf(in, sceneFormatNamed(o.format));
+    if (format != SceneFormat::kPbrt && format != SceneFormat::kMitsuba)
+      throw InputError(o.scene + ": convert reads pbrt-v4 (.pbrt) and Mitsuba 3 (.xml) scenes");
     std::vector<std::string> warnings;
-    nlohmann::json scene = importPbrt(in, &warnings);
+    nlohmann::json scene =
+        format == SceneFormat::kPbrt ? importPbrt(in, &warnings) : importMitsuba(in, &warnings);
     for (const auto& w : warnings)
       std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
     reanchorFiles(scene, fs::absolute(in).parent_path(), fs::absolute(out).parent_path());

@@ -15,9 +15,11 @@ int main(int argc, char** argv) {
 
   kousen::RenderOptions o;
   CLI::App* render = app.add_subcommand("render", "Render a JSON scene to an image");
-  render->add_option("scene", o.scene, "Scene file (Kousen JSON, or pbrt-v4 .pbrt)")->required();
-  render->add_option("--format", o.format, "Scene format: auto (by extension), kousen, pbrt")
-      ->check(CLI::IsMember({"auto", "kousen", "pbrt"}));
+  render->add_option("scene", o.scene, "Scene file (Kousen JSON, pbrt-v4 .pbrt, Mitsuba 3 .xml)")
+      ->required();
+  render
+      ->add_option("--format", o.format, "Scene format: auto (by extension), kousen, pbrt, mitsuba")
+      ->check(CLI::IsMember({"auto", "kousen", "pbrt", "mitsuba"}));
   render->add_option("-o,--output", o.output,
                      "Output image: .png (8-bit sRGB), .exr or .pfm (linear float); "
                      "default <scene name>.png");
@@ -106,11 +108,12 @@ int main(int argc, char** argv) {
 
   kousen::ConvertOptions v;
   CLI::App* convert = app.add_subcommand(
-      "convert", "Write a pbrt-v4 scene as the equivalent Kousen JSON scene (docs/import.md)");
-  convert->add_option("scene", v.scene, "Scene file (.pbrt)")->required();
+      "convert",
+      "Write a pbrt-v4 or Mitsuba 3 scene as the equivalent Kousen JSON (docs/import.md)");
+  convert->add_option("scene", v.scene, "Scene file (.pbrt, .xml)")->required();
   convert->add_option("output", v.output, "Kousen scene to write (.json)")->required();
-  convert->add_option("--format", v.format, "Scene format: auto (by extension), pbrt")
-      ->check(CLI::IsMember({"auto", "pbrt"}));
+  convert->add_option("--format", v.format, "Scene format: auto (by extension), pbrt, mitsuba")
+      ->check(CLI::IsMember({"auto", "pbrt", "mitsuba"}));
 
   kousen::CompareOptions c;
   CLI::App* compare =

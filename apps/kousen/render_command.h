@@ -8,7 +8,7 @@ namespace kousen {
 
 struct RenderOptions {
   std::string scene;
-  std::string format = "auto";  // auto (by extension), kousen, pbrt
+  std::string format = "auto";  // auto (by extension), kousen, pbrt, mitsuba
   std::string output;           // empty: <scene name>.png in the current folder
   std::optional<int> spp, width, height, maxDepth;
   std::optional<uint64_t> seed;

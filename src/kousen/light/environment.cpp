@@ -116,26 +116,36 @@ Vec2 equalAreaSquare(const Vec3& d) {
 
 }  // namespace
 
-Image equirectFromEqualArea(const Image& square, const Transform& worldFromLight, int height) {
+Image resampleToEquirect(const Image& source, EnvironmentLayout layout,
+                         const Transform& worldFromLight, int height) {
   const Transform lightFromWorld = worldFromLight.inverse();
   Image out(2 * height, height);
-  const int w = square.width, h = square.height;
+  const int w = source.width, h = source.height;
   for (int row = 0; row < height; ++row)
     for (int column = 0; column < 2 * height; ++column) {
       const float theta = kPi * (float(row) + 0.5f) / float(height),
                   phi = 2 * kPi * (float(column) + 0.5f) / float(2 * height) - kPi;
       const Vec3 world{std::sin(theta) * std::sin(phi), std::cos(theta),
                        -std::sin(theta) * std::cos(phi)};
-      const Vec2 uv = equalAreaSquare(normalize(lightFromWorld.vector(world)));
-      // Bilinear between texel centres, clamped at the border.
+      const Vec3 l = normalize(lightFromWorld.vector(world));
+      Vec2 uv;
+      if (layout == EnvironmentLayout::kEqualArea) {
+        uv = equalAreaSquare(l);
+      } else {
+        uv = {(std::atan2(l.x, -l.z) + kPi) / (2 * kPi),
+              std::acos(std::clamp(l.y, -1.0f, 1.0f)) / kPi};
+      }
+      // Bilinear between texel centres; equirectangular columns wrap around, the rest clamp.
+      const bool wrap = layout == EnvironmentLayout::kEquirectangular;
       const float fx = uv.x * float(w) - 0.5f, fy = uv.y * float(h) - 0.5f;
-      const int x0 = std::clamp(int(std::floor(fx)), 0, w - 1),
-                y0 = std::clamp(int(std::floor(fy)), 0, h - 1);
-      const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
-      const float tx = std::clamp(fx - float(x0), 0.0f, 1.0f),
-                  ty = std::clamp(fy - float(y0), 0.0f, 1.0f);
-      out.at(column, row) = (square.at(x0, y0) * (1 - tx) + square.at(x1, y0) * tx) * (1 - ty) +
-                            (square.at(x0, y1) * (1 - tx) + square.at(x1, y1) * tx) * ty;
+      const int ix = int(std::floor(fx));
+      const int x0 = wrap ? (ix % w + w) % w : std::clamp(ix, 0, w - 1);
+      const int x1 = wrap ? (x0 + 1) % w : std::min(x0 + 1, w - 1);
+      const int y0 = std::clamp(int(std::floor(fy)), 0, h - 1), y1 = std::min(y0 + 1, h - 1);
+      const float tx = wrap ? fx - float(ix) : std::clamp(fx - float(x0), 0.0f, 1.0f);
+      const float wy = std::clamp(fy - float(y0), 0.0f, 1.0f);
+      out.at(column, row) = (source.at(x0, y0) * (1 - tx) + source.at(x1, y0) * tx) * (1 - wy) +
+                            (source.at(x0, y1) * (1 - tx) + source.at(x1, y1) * tx) * wy;
     }
   return out;
 }

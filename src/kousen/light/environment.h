@@ -36,9 +36,13 @@ class EnvironmentMap {
   std::vector<float> texelPdf_;  // discrete probability of each texel
 };
 
-// pbrt-v4's environment maps: a square image in Clarberg's equal-area octahedral mapping of the
-// sphere (+z up in the light's space, placed by `worldFromLight`), resampled bilinearly into
-// the equirectangular layout above, `height` rows by 2·height columns.
-Image equirectFromEqualArea(const Image& square, const Transform& worldFromLight, int height);
+// How an environment image covers the sphere: Kousen's equirectangular layout above, or
+// Clarberg's equal-area octahedral mapping of a square (pbrt-v4's), +z up in its own space.
+enum class EnvironmentLayout { kEquirectangular, kEqualArea };
+
+// The environment `source` (in `layout`, placed by `worldFromLight`) resampled bilinearly into
+// the equirectangular layout in world space, `height` rows by 2·height columns.
+Image resampleToEquirect(const Image& source, EnvironmentLayout layout,
+                         const Transform& worldFromLight, int height);
 
 }  // namespace kousen

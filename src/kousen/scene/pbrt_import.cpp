@@ -12,6 +12,7 @@
 
 #include "kousen/math/transform.h"
 #include "kousen/scene/error.h"
+#include "kousen/scene/import_common.h"
 
 namespace kousen {
 
@@ -72,31 +73,28 @@ struct Param {
   mutable bool used = false;
 };
 
-// Named spectra as RGB (linear sRGB primaries, at about 610, 550 and 465 nm): the metals'
-// complex indices (as Mitsuba's RGB tables give them) and the glasses' indices at the d line.
-struct NamedSpectrum {
+// The glasses' named spectra by their index at the d line; metals come from metalIndex.
+struct NamedIndex {
   const char* name;
-  Vec3 rgb;
+  float ior;
 };
-constexpr NamedSpectrum kNamedSpectra[] = {
-    {"metal-Au-eta", {0.143f, 0.374f, 1.442f}},
-    {"metal-Au-k", {3.983f, 2.385f, 1.603f}},
-    {"metal-Ag-eta", {0.155f, 0.117f, 0.138f}},
-    {"metal-Ag-k", {4.828f, 3.122f, 2.147f}},
-    {"metal-Al-eta", {1.657f, 0.880f, 0.521f}},
-    {"metal-Al-k", {9.224f, 6.270f, 4.837f}},
-    {"metal-Cu-eta", {0.200f, 0.924f, 1.102f}},
-    {"metal-Cu-k", {3.912f, 2.452f, 2.142f}},
-    {"metal-CuZn-eta", {0.444f, 0.527f, 1.094f}},
-    {"metal-CuZn-k", {3.695f, 2.765f, 1.829f}},
-    {"glass-BK7", Vec3{1.5168f}},
-    {"glass-BAF10", Vec3{1.6700f}},
-    {"glass-FK51A", Vec3{1.4866f}},
-    {"glass-LASF9", Vec3{1.8503f}},
-    {"glass-F5", Vec3{1.6034f}},
-    {"glass-F10", Vec3{1.6200f}},
-    {"glass-F11", Vec3{1.6209f}},
-};
+constexpr NamedIndex kGlasses[] = {{"glass-BK7", 1.5168f},   {"glass-BAF10", 1.6700f},
+                                   {"glass-FK51A", 1.4866f}, {"glass-LASF9", 1.8503f},
+                                   {"glass-F5", 1.6034f},    {"glass-F10", 1.6200f},
+                                   {"glass-F11", 1.6209f}};
+
+// "metal-Au-eta" and the like.
+std::optional<Vec3> namedSpectrum(const std::string& name) {
+  for (const NamedIndex& g : kGlasses)
+    if (name == g.name) return Vec3{g.ior};
+  for (const char* part : {"-eta", "-k"}) {
+    const std::string suffix = part;
+    if (name.starts_with("metal-") && name.ends_with(suffix))
+      if (auto m = metalIndex(name.substr(6, name.size() - 6 - suffix.size())))
+        return suffix == "-eta" ? m->first : m->second;
+  }
+  return std::nullopt;
+}
 
 class Params {
  public:
@@ -120,6 +118,16 @@ class Params {
     if (!p) return fallback;
     if (p->numbers.empty()) fail(*p, "expected a number");
     return p->numbers[0];
+  }
+  // A whole number in [lo, hi].
+  int integer(const std::string& name, int fallback, int lo, int hi) const {
+    const Param* p = find(name);
+    if (!p) return fallback;
+    if (p->numbers.empty()) fail(*p, "expected a number");
+    const double v = p->numbers[0];
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+      fail(*p, fmt::format("expected a whole number from {} to {}", lo, hi));
+    return int(v);
   }
   bool boolean(const std::string& name, bool fallback) const {
     const Param* p = find(name);
@@ -153,8 +161,7 @@ class Params {
     }
     if (p->type == "spectrum") {
       if (!p->strings.empty()) {
-        for (const NamedSpectrum& s : kNamedSpectra)
-          if (p->strings[0] == s.name) return s.rgb;
+        if (auto rgb = namedSpectrum(p->strings[0])) return rgb;
         warn(*p,
              fmt::format("the named spectrum '{}' is not known; stood in for by 1", p->strings[0]));
         return Vec3{1.0f};
@@ -197,8 +204,6 @@ class Params {
   std::vector<std::string>* warnings_;
 };
 
-json toJson(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
-
 Transform fromColumnMajor(const std::vector<double>& v) {
   Matrix4 m;
   for (int r = 0; r < 4; ++r)
@@ -206,14 +211,6 @@ Transform fromColumnMajor(const std::vector<double>& v) {
   Matrix4 inv;
   if (!m.inverse(&inv)) throw std::invalid_argument("singular");
   return {m, inv};
-}
-
-json transformJson(const Transform& t) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r)
-    rows.push_back(json::array(
-        {t.matrix().m[r][0], t.matrix().m[r][1], t.matrix().m[r][2], t.matrix().m[r][3]}));
-  return json::array({json{{"matrix", rows}}});
 }
 
 float roughnessToAlpha(const Params& ps, const char* type) {
@@ -254,7 +251,7 @@ class Importer {
     json scene{{"camera", camera_},
                {"image", image_},
                {"render", render_},
-               {"background", toJson(background_)},
+               {"background", vec3Json(background_)},
                {"objects", objects_}};
     if (!meshes_.empty()) scene["meshes"] = meshes_;
     if (!lights_.empty()) scene["lights"] = lights_;
@@ -435,7 +432,10 @@ class Importer {
     } else if (name == "Film") {
       needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
-      width_ = int(ps.number("xresolution", 1280)), height_ = int(ps.number("yresolution", 720));
+      // Kousen's own limits (resolution, spp, depth) are checked when the scene loads.
+      constexpr int kMax = 1 << 30;
+      width_ = ps.integer("xresolution", 1280, 1, kMax);
+      height_ = ps.integer("yresolution", 720, 1, kMax);
       image_["width"] = width_, image_["height"] = height_;
       ps.find("filename");  // the output is named on the command line
       if (camera_.is_object()) camera_ = cameraJson(cameraFromWorld_, *cameraParams_);
@@ -443,7 +443,7 @@ class Importer {
     } else if (name == "Sampler") {
       needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
-      image_["spp"] = int(ps.number("pixelsamples", 16));
+      image_["spp"] = ps.integer("pixelsamples", 16, 1, 1 << 30);
       ps.find("seed");
       ps.warnUnused();
     } else if (name == "PixelFilter") {
@@ -461,7 +461,7 @@ class Importer {
         warn(file, d.line,
              "Integrator \"volpath\": participating media are ignored (path tracing)");
       render_["integrator"] = "path";
-      render_["max_depth"] = int(ps.number("maxdepth", 5));
+      render_["max_depth"] = ps.integer("maxdepth", 5, 0, 1 << 30);
       for (const char* quiet : {"regularize", "lightsampler"}) ps.find(quiet);
       ps.warnUnused();
     } else if (name == "Accelerator" || name == "ColorSpace" || name == "Option") {
@@ -499,7 +499,7 @@ class Importer {
         warn(file, d.line,
              fmt::format("AreaLightSource \"{}\" is stood in for by \"diffuse\"", type));
       const Vec3 l = ps.colour("L").value_or(Vec3{1.0f}) * float(ps.number("scale", 1));
-      s.areaLight = json{{"L", toJson(l)}, {"twosided", ps.boolean("twosided", false)}};
+      s.areaLight = json{{"L", vec3Json(l)}, {"twosided", ps.boolean("twosided", false)}};
       ps.warnUnused();
     } else if (name == "LightSource") {
       const std::string type = needString(t, i, file, name);
@@ -576,30 +576,20 @@ class Importer {
   }
 
   json cameraJson(const Transform& cameraFromWorld, const Params& ps) {
-    const Transform w = cameraFromWorld.inverse();
-    const Vec3 eye = w.point({0, 0, 0});
-    const Vec3 x = normalize(w.vector({1, 0, 0})), y = normalize(w.vector({0, 1, 0})),
-               z = normalize(w.vector({0, 0, 1}));
-    json c{{"eye", toJson(eye)}, {"view", toJson(z)}, {"up", toJson(y)}};
-    // pbrt's fov spans the shorter image side.
+    // pbrt's fov spans the shorter image side; its image right is the camera's +x (LookAt
+    // makes that frame left-handed, so Kousen's window comes out mirrored).
     const double fov = ps.number("fov", 90) * std::numbers::pi / 180;
     const double aspect = double(width_) / height_;
     double top = std::tan(fov / 2), right = top * aspect;
     if (aspect < 1) right = std::tan(fov / 2), top = right / aspect;
+    json c = importedCamera(cameraFromWorld.inverse(), {1, 0, 0}, right, top);
     if (auto sw = ps.numbers("screenwindow"); sw.size() == 4) {
       const double scale = std::tan(fov / 2);
-      c["screen"] = json{{"left", sw[0] * scale},
-                         {"right", sw[1] * scale},
-                         {"bottom", sw[2] * scale},
-                         {"top", sw[3] * scale},
-                         {"distance", 1}};
-    } else {
-      c["screen"] =
-          json{{"left", -right}, {"right", right}, {"bottom", -top}, {"top", top}, {"distance", 1}};
+      const bool mirrored = c["screen"]["left"].get<double>() > c["screen"]["right"].get<double>();
+      c["screen"]["left"] = (mirrored ? sw[1] : sw[0]) * scale;
+      c["screen"]["right"] = (mirrored ? sw[0] : sw[1]) * scale;
+      c["screen"]["bottom"] = sw[2] * scale, c["screen"]["top"] = sw[3] * scale;
     }
-    // Kousen's image right is view × up; pbrt's is the camera's +x. A left-handed camera frame
-    // (LookAt's) has them opposite: the window is mirrored to show pbrt's image.
-    if (dot(cross(z, y), x) < 0) std::swap(c["screen"]["left"], c["screen"]["right"]);
     if (auto r = ps.number("lensradius", 0); r > 0) {
       c["aperture"] = r;
       c["focus_distance"] = ps.number("focaldistance", 1e6);
@@ -638,7 +628,7 @@ class Importer {
         m["texture"] = it->second;
       return;
     }
-    m["diffuse"] = toJson(ps.colour(param).value_or(fallback));
+    m["diffuse"] = vec3Json(ps.colour(param).value_or(fallback));
   }
 
   json materialJson(const std::string& type, const Params& ps, const fs::path& file, int line) {
@@ -655,10 +645,10 @@ class Importer {
     } else if (type == "conductor") {
       m["diffuse"] = 0;
       if (auto r = ps.colour("reflectance")) {
-        m["reflect"] = toJson(min(*r, Vec3{1.0f}));
+        m["reflect"] = vec3Json(min(*r, Vec3{1.0f}));
       } else {
-        m["eta"] = toJson(ps.colour("eta").value_or(Vec3{0.200f, 0.924f, 1.102f}));
-        m["k"] = toJson(ps.colour("k").value_or(Vec3{3.912f, 2.452f, 2.142f}));
+        m["eta"] = vec3Json(ps.colour("eta").value_or(Vec3{0.200f, 0.924f, 1.102f}));
+        m["k"] = vec3Json(ps.colour("k").value_or(Vec3{3.912f, 2.452f, 2.142f}));
       }
       m["roughness"] = std::min(1.0f, roughnessToAlpha(ps, "conductor"));
     } else if (type == "dielectric" || type == "thindielectric") {
@@ -692,7 +682,7 @@ class Importer {
       for (const char* quiet :
            {"filename", "value", "tex1", "tex2", "uscale", "vscale", "tex", "scale"})
         ps.find(quiet);
-      return json{{"constant", toJson(Vec3{0.5f})}};
+      return json{{"constant", vec3Json(Vec3{0.5f})}};
     }
     auto constantOf = [&](const std::string& param, float fallback) {
       if (auto tex = ps.texture(param)) {
@@ -700,9 +690,9 @@ class Importer {
         if (it != textures_.end() && it->second.contains("constant")) return it->second["constant"];
         warn(file, line,
              fmt::format("'{}': a texture here is stood in for by {}", param, fallback));
-        return toJson(Vec3{fallback});
+        return vec3Json(Vec3{fallback});
       }
-      return toJson(ps.colour(param).value_or(Vec3{fallback}));
+      return vec3Json(ps.colour(param).value_or(Vec3{fallback}));
     };
     if (type == "imagemap") {
       const std::string name = ps.string("filename", "");
@@ -721,7 +711,7 @@ class Importer {
                          readable ? "does not exist" : "is not in a format Kousen reads"));
         for (const char* quiet : {"scale", "invert", "filter", "encoding", "wrap", "maxanisotropy"})
           ps.find(quiet);
-        return json{{"constant", toJson(Vec3{0.5f})}};
+        return json{{"constant", vec3Json(Vec3{0.5f})}};
       }
       if (ps.number("scale", 1) != 1) warn(file, line, "imagemap: 'scale' is ignored");
       if (ps.boolean("invert", false)) warn(file, line, "imagemap: 'invert' is ignored");
@@ -743,7 +733,7 @@ class Importer {
                                             float(a[2]) * float(b[2])})}};
     }
     warn(file, line, fmt::format("texture \"{}\" is stood in for by grey 0.5", type));
-    return json{{"constant", toJson(Vec3{0.5f})}};
+    return json{{"constant", vec3Json(Vec3{0.5f})}};
   }
 
   void light(const std::string& type, const Params& ps, const State& s, const fs::path& file,
@@ -757,24 +747,24 @@ class Importer {
       warn(file, line, "'power' is not supported; the light keeps its own scale");
     if (type == "point") {
       lights_.push_back(json{{"type", "point"},
-                             {"position", toJson(s.ctm.point(point("from", {})))},
-                             {"intensity", toJson(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
+                             {"position", vec3Json(s.ctm.point(point("from", {})))},
+                             {"intensity", vec3Json(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
                              {"attenuation", {0, 0, 1}}});
     } else if (type == "spot") {
       const Vec3 from = point("from", {}), to = point("to", {0, 0, 1});
       const double angle = ps.number("coneangle", 30), delta = ps.number("conedelta", 5);
       lights_.push_back(json{{"type", "spot"},
-                             {"position", toJson(s.ctm.point(from))},
-                             {"direction", toJson(s.ctm.vector(to - from))},
-                             {"intensity", toJson(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
+                             {"position", vec3Json(s.ctm.point(from))},
+                             {"direction", vec3Json(s.ctm.vector(to - from))},
+                             {"intensity", vec3Json(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
                              {"angle", angle},
                              {"inner_angle", std::max(0.0, angle - delta)},
                              {"attenuation", {0, 0, 1}}});
     } else if (type == "distant") {
       const Vec3 from = point("from", {}), to = point("to", {0, 0, 1});
       lights_.push_back(json{{"type", "directional"},
-                             {"direction", toJson(s.ctm.vector(to - from))},
-                             {"intensity", toJson(ps.colour("L").value_or(Vec3{1.0f}) * scale)}});
+                             {"direction", vec3Json(s.ctm.vector(to - from))},
+                             {"intensity", vec3Json(ps.colour("L").value_or(Vec3{1.0f}) * scale)}});
     } else if (type == "infinite") {
       const std::string name = ps.string("filename", "");
       if (!name.empty()) {  // pbrt-v4's equal-area square map, placed by the CTM
@@ -919,7 +909,7 @@ class Importer {
       if (std::abs(sx - sy) > 1e-4f * sx || std::abs(sx - sz) > 1e-4f * sx)
         warn(file, line, "a non-uniformly scaled sphere is rendered round (mean scale)");
       addShape(json{{"type", "sphere"},
-                    {"center", toJson(c)},
+                    {"center", vec3Json(c)},
                     {"radius", r * (sx + sy + sz) / 3},
                     {"material", shapeMaterial(s, s.reverse)}});
     } else if (type == "disk") {

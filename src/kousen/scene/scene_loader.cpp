@@ -22,6 +22,7 @@
 #include "kousen/scene/error.h"
 #include "kousen/scene/json_node.h"
 #include "kousen/scene/mesh_file.h"
+#include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/pbrt_import.h"
 
 namespace kousen {
@@ -230,21 +231,21 @@ class Loader {
     if (mapping != "equirectangular" && mapping != "equal-area")
       n["mapping"].fail(
           fmt::format("unknown mapping '{}'; available: equirectangular, equal-area", mapping));
-    if (n.has("transform") && mapping != "equal-area")
-      n["transform"].fail("only an equal-area map is placed by a transform");
     Image image;
     try {
       image = kousen::readImage(baseDir_ / file.string());
     } catch (const InputError& e) {
       file.fail(e.what());
     }
-    if (mapping == "equal-area") {
-      if (image.width != image.height)
-        file.fail(fmt::format("an equal-area map is square; this one is {} x {}", image.width,
-                              image.height));
-      const Transform toWorld = n.has("transform") ? readTransform(n["transform"]) : Transform();
-      image = equirectFromEqualArea(image, toWorld, image.height);
-    }
+    const bool equalArea = mapping == "equal-area";
+    if (equalArea && image.width != image.height)
+      file.fail(fmt::format("an equal-area map is square; this one is {} x {}", image.width,
+                            image.height));
+    // Resampled into the equirectangular layout when it is another or placed by a transform.
+    if (equalArea || n.has("transform"))
+      image = resampleToEquirect(
+          image, equalArea ? EnvironmentLayout::kEqualArea : EnvironmentLayout::kEquirectangular,
+          n.has("transform") ? readTransform(n["transform"]) : Transform(), image.height);
     scene_.environment = std::make_unique<EnvironmentMap>(std::move(image), scale);
   }
 
@@ -728,7 +729,9 @@ SceneFormat sceneFormatNamed(const std::string& name) {
   if (name == "auto") return SceneFormat::kAuto;
   if (name == "kousen") return SceneFormat::kKousen;
   if (name == "pbrt") return SceneFormat::kPbrt;
-  throw InputError(fmt::format("unknown scene format '{}'; available: auto, kousen, pbrt", name));
+  if (name == "mitsuba") return SceneFormat::kMitsuba;
+  throw InputError(
+      fmt::format("unknown scene format '{}'; available: auto, kousen, pbrt, mitsuba", name));
 }
 
 SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat requested) {
@@ -736,14 +739,24 @@ SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat request
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  return ext == ".pbrt" ? SceneFormat::kPbrt : SceneFormat::kKousen;
+  if (ext == ".pbrt") return SceneFormat::kPbrt;
+  if (ext == ".xml") return SceneFormat::kMitsuba;
+  return SceneFormat::kKousen;
 }
 
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
                 const Limits& limits, SceneFormat format) {
-  if (sceneFormatOf(file, format) == SceneFormat::kPbrt)
-    return loadSceneFromJson(importPbrt(file, warnings), file.string() + " (imported from pbrt)",
-                             file.parent_path(), warnings, limits);
+  switch (sceneFormatOf(file, format)) {
+    case SceneFormat::kPbrt:
+      return loadSceneFromJson(importPbrt(file, warnings), file.string() + " (imported from pbrt)",
+                               file.parent_path(), warnings, limits);
+    case SceneFormat::kMitsuba:
+      return loadSceneFromJson(importMitsuba(file, warnings),
+                               file.string() + " (imported from Mitsuba)", file.parent_path(),
+                               warnings, limits);
+    default:
+      break;
+  }
   checkReadableFile(file, "scene");
   std::ifstream in(file, std::ios::binary);
   std::stringstream buffer;

@@ -17,11 +17,12 @@ namespace kousen {
 // Settings past `limits` are refused with a hint how to raise the limit; meshes are refused
 // before they are read when their estimated memory (from their file sizes) would take the total
 // past `limits.memoryBytes`.
-// Scene files are Kousen JSON, or pbrt-v4 scenes imported by scene/pbrt_import.h; kAuto goes
-// by the extension (.pbrt: pbrt, anything else: Kousen).
-enum class SceneFormat { kAuto, kKousen, kPbrt };
+// Scene files are Kousen JSON, or pbrt-v4 and Mitsuba 3 scenes imported by scene/pbrt_import.h
+// and scene/mitsuba_import.h; kAuto goes by the extension (.pbrt: pbrt, .xml: Mitsuba, anything
+// else: Kousen).
+enum class SceneFormat { kAuto, kKousen, kPbrt, kMitsuba };
 SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat requested);
-// "auto", "kousen" or "pbrt" (the --format option); InputError for anything else.
+// "auto", "kousen", "pbrt" or "mitsuba" (the --format option); InputError for anything else.
 SceneFormat sceneFormatNamed(const std::string& name);
 
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,

@@ -1,0 +1,19 @@
+// The Mitsuba 3 importer on arbitrary text, and the Kousen loader on what it makes of it: they
+// may only succeed or throw InputError.
+#include <string>
+
+#include "fuzz_input.h"
+#include "kousen/scene/error.h"
+#include "kousen/scene/mitsuba_import.h"
+#include "kousen/scene/scene_loader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  std::vector<std::string> warnings;
+  try {
+    const auto file = kousen::fuzz::asFile(data, size, ".xml");
+    kousen::loadSceneFromJson(kousen::importMitsuba(file, &warnings), "fuzz.xml",
+                              file.parent_path(), &warnings);
+  } catch (const kousen::InputError&) {
+  }
+  return 0;
+}

@@ -1,0 +1,48 @@
+#include "kousen/scene/import_common.h"
+
+#include <utility>
+
+namespace kousen {
+
+using json = nlohmann::json;
+
+json vec3Json(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
+
+json transformJson(const Transform& t) {
+  json rows = json::array();
+  for (const auto& row : t.matrix().m)
+    rows.push_back(json::array({row[0], row[1], row[2], row[3]}));
+  return json::array({json{{"matrix", rows}}});
+}
+
+json importedCamera(const Transform& worldFromCamera, const Vec3& imageRight, double right,
+                    double top) {
+  const Vec3 eye = worldFromCamera.point({0, 0, 0});
+  const Vec3 y = normalize(worldFromCamera.vector({0, 1, 0})),
+             z = normalize(worldFromCamera.vector({0, 0, 1}));
+  json c{{"eye", vec3Json(eye)}, {"view", vec3Json(z)}, {"up", vec3Json(y)}};
+  c["screen"] =
+      json{{"left", -right}, {"right", right}, {"bottom", -top}, {"top", top}, {"distance", 1}};
+  if (dot(cross(z, y), worldFromCamera.vector(imageRight)) < 0)
+    std::swap(c["screen"]["left"], c["screen"]["right"]);
+  return c;
+}
+
+std::optional<std::pair<Vec3, Vec3>> metalIndex(const std::string& symbol) {
+  struct Metal {
+    const char* symbol;
+    Vec3 eta, k;
+  };
+  static constexpr Metal kMetals[] = {
+      {"Au", {0.143f, 0.374f, 1.442f}, {3.983f, 2.385f, 1.603f}},
+      {"Ag", {0.155f, 0.117f, 0.138f}, {4.828f, 3.122f, 2.147f}},
+      {"Al", {1.657f, 0.880f, 0.521f}, {9.224f, 6.270f, 4.837f}},
+      {"Cu", {0.200f, 0.924f, 1.102f}, {3.912f, 2.452f, 2.142f}},
+      {"CuZn", {0.444f, 0.527f, 1.094f}, {3.695f, 2.765f, 1.829f}},
+  };
+  for (const Metal& m : kMetals)
+    if (symbol == m.symbol) return std::pair{m.eta, m.k};
+  return std::nullopt;
+}
+
+}  // namespace kousen

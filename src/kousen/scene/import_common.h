@@ -1,0 +1,28 @@
+#pragma once
+// What the scene importers (pbrt_import, mitsuba_import) share: JSON for vectors, transforms
+// and cameras, and the RGB stand-ins for named spectra.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "kousen/math/transform.h"
+
+namespace kousen {
+
+nlohmann::json vec3Json(const Vec3& v);
+// Kousen's transform list: one step, the matrix.
+nlohmann::json transformJson(const Transform& t);
+
+// A Kousen camera for a camera frame placed by `worldFromCamera` (looking down its +z with +y
+// up) whose image right is the camera-space direction `imageRight`, and whose screen window at
+// distance 1 is [−right, right] × [−top, top]. Kousen's image right is view × up: where the
+// frame has it the other way round, the window is written mirrored (left > right).
+nlohmann::json importedCamera(const Transform& worldFromCamera, const Vec3& imageRight,
+                              double right, double top);
+
+// The complex refractive index (η, k) of a metal by its chemical symbol (Au, Ag, Al, Cu, CuZn),
+// as RGB (about 610, 550 and 465 nm; Mitsuba's RGB tables).
+std::optional<std::pair<Vec3, Vec3>> metalIndex(const std::string& symbol);
+
+}  // namespace kousen

@@ -1,0 +1,730 @@
+#include "kousen/scene/mitsuba_import.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <pugixml.hpp>
+#include <set>
+#include <sstream>
+
+#include "kousen/math/transform.h"
+#include "kousen/scene/error.h"
+#include "kousen/scene/import_common.h"
+
+namespace kousen {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using Node = pugi::xml_node;
+
+// Refractive indices Mitsuba knows by name (its table, at 589 nm).
+constexpr std::pair<const char*, float> kNamedIors[] = {
+    {"vacuum", 1.0f},      {"helium", 1.000036f},        {"hydrogen", 1.000132f},
+    {"air", 1.000277f},    {"carbon dioxide", 1.00045f}, {"water", 1.333f},
+    {"acetone", 1.36f},    {"ethanol", 1.361f},          {"carbon tetrachloride", 1.461f},
+    {"glycerol", 1.4729f}, {"benzene", 1.501f},          {"silicone oil", 1.52045f},
+    {"bromine", 1.661f},   {"water ice", 1.31f},         {"fused quartz", 1.458f},
+    {"pyrex", 1.470f},     {"acrylic glass", 1.49f},     {"polypropylene", 1.49f},
+    {"bk7", 1.5046f},      {"sodium chloride", 1.544f},  {"amber", 1.55f},
+    {"pet", 1.5750f},      {"diamond", 2.419f}};
+
+// One scene file: its text (for line numbers) and parsed document.
+struct XmlFile {
+  fs::path path;
+  std::string text;
+  pugi::xml_document doc;
+  int line(const Node& n) const {
+    const auto offset = size_t(std::max<ptrdiff_t>(0, n.offset_debug()));
+    return 1 + int(std::count(text.begin(), text.begin() + std::min(offset, text.size()), '\n'));
+  }
+};
+
+class Importer {
+ public:
+  Importer(fs::path root, std::vector<std::string>* warnings)
+      : root_(std::move(root)), warnings_(warnings) {}
+
+  void parseFile(const fs::path& path, int depth) {
+    if (depth > 32)
+      throw InputError(fmt::format("{}: includes nest deeper than 32 (a cycle?)", path.string()));
+    checkReadableFile(path, "Mitsuba scene");
+    auto file = std::make_unique<XmlFile>();
+    file->path = path;
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    file->text = buffer.str();
+    const pugi::xml_parse_result parsed =
+        file->doc.load_buffer(file->text.data(), file->text.size());
+    if (!parsed) {
+      const size_t offset =
+          std::min(size_t(std::max<ptrdiff_t>(0, parsed.offset)), file->text.size());
+      const int line = 1 + int(std::count(file->text.begin(), file->text.begin() + offset, '\n'));
+      throw InputError(
+          fmt::format("{}:{}: XML error: {}", path.string(), line, parsed.description()));
+    }
+    const Node scene = file->doc.child("scene");
+    if (!scene) throw InputError(fmt::format("{}: no <scene> element", path.string()));
+    files_.push_back(std::move(file));
+    const XmlFile& f = *files_.back();
+    for (const Node& child : scene.children()) {
+      if (child.type() != pugi::node_element) continue;
+      element(child, f, depth);
+    }
+  }
+
+  json result() {
+    for (const auto& [file, node] : pendingShapes_) shape(*file, node);
+    pendingShapes_.clear();
+    if (!camera_.is_object()) camera_ = importedCamera(Transform(), {-1, 0, 0}, 1, 1);
+    json scene{{"camera", camera_},
+               {"image", image_},
+               {"render", render_},
+               {"background", vec3Json(background_)},
+               {"objects", objects_}};
+    if (!lights_.empty()) scene["lights"] = lights_;
+    if (!environment_.is_null()) scene["environment"] = environment_;
+    return scene;
+  }
+
+ private:
+  [[noreturn]] void fail(const XmlFile& f, const Node& n, const std::string& what) const {
+    throw InputError(fmt::format("{}:{}: <{}>: {}", f.path.string(), f.line(n), n.name(), what));
+  }
+  void warn(const XmlFile& f, const Node& n, const std::string& what) {
+    if (warnings_)
+      warnings_->push_back(
+          fmt::format("{}:{}: <{}>: {}", f.path.string(), f.line(n), n.name(), what));
+  }
+
+  // An attribute with $parameters replaced by their defaults.
+  std::string attribute(const XmlFile& f, const Node& n, const char* name) const {
+    std::string v = n.attribute(name).as_string();
+    for (size_t at = v.find('$'); at != std::string::npos; at = v.find('$', at)) {
+      size_t end = at + 1;
+      while (end < v.size() && (std::isalnum(static_cast<unsigned char>(v[end])) || v[end] == '_'))
+        ++end;
+      const std::string key = v.substr(at + 1, end - at - 1);
+      const auto it = defaults_.find(key);
+      if (it == defaults_.end()) fail(f, n, fmt::format("no value for ${}", key));
+      v.replace(at, end - at, it->second);
+      at += it->second.size();
+    }
+    return v;
+  }
+  static std::vector<double> numbersIn(const std::string& s) {
+    std::vector<double> v;
+    std::string t = s;
+    std::replace(t.begin(), t.end(), ',', ' ');
+    std::istringstream in(t);
+    for (double x; in >> x;) v.push_back(x);
+    return v;
+  }
+  // The one finite number in attribute `name`.
+  double number(const XmlFile& f, const Node& n, const char* name = "value") const {
+    const auto v = numbersIn(attribute(f, n, name));
+    if (v.size() != 1 || !std::isfinite(v[0]))
+      fail(f, n, fmt::format("expected one number as '{}'", name));
+    return v[0];
+  }
+
+  // The property child `name` of `n` (any tag), if any; marks it read.
+  Node property(const Node& n, const std::string& name) {
+    for (const Node& c : n.children())
+      if (c.type() == pugi::node_element && name == c.attribute("name").as_string()) {
+        read_.insert(c.internal_object());
+        return c;
+      }
+    return {};
+  }
+  double numberProperty(const XmlFile& f, const Node& n, const std::string& name, double fallback) {
+    const Node p = property(n, name);
+    return p ? number(f, p) : fallback;
+  }
+  int integerProperty(const XmlFile& f, const Node& n, const std::string& name, int fallback,
+                      int lo, int hi) {
+    const Node p = property(n, name);
+    if (!p) return fallback;
+    const double v = number(f, p);
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+      fail(f, p, fmt::format("expected a whole number from {} to {}", lo, hi));
+    return int(v);
+  }
+  std::string stringProperty(const XmlFile& f, const Node& n, const std::string& name,
+                             const std::string& fallback) {
+    const Node p = property(n, name);
+    return p ? attribute(f, p, "value") : fallback;
+  }
+  bool boolProperty(const XmlFile& f, const Node& n, const std::string& name, bool fallback) {
+    const Node p = property(n, name);
+    return p ? attribute(f, p, "value") == "true" : fallback;
+  }
+  Vec3 pointOf(const XmlFile& f, const Node& p) const {
+    if (p.attribute("value")) {
+      const auto v = numbersIn(attribute(f, p, "value"));
+      if (v.size() == 1) return Vec3{float(v[0])};
+      if (v.size() != 3) fail(f, p, "expected 3 numbers");
+      return {float(v[0]), float(v[1]), float(v[2])};
+    }
+    auto axis = [&](const char* a) { return p.attribute(a) ? float(number(f, p, a)) : 0.0f; };
+    return {axis("x"), axis("y"), axis("z")};
+  }
+
+  // rgb, spectrum (a value or λ:value pairs, averaged over three bands), float; nothing for
+  // textures (looked up by the caller).
+  std::optional<Vec3> colour(const XmlFile& f, const Node& n, const std::string& name) {
+    const Node p = property(n, name);
+    if (!p) return std::nullopt;
+    const std::string tag = p.name(), value = attribute(f, p, "value");
+    if (tag == "rgb") {
+      const auto v = numbersIn(value);
+      if (v.size() == 1) return Vec3{float(v[0])};
+      if (v.size() != 3) fail(f, p, "expected 3 numbers");
+      return Vec3{float(v[0]), float(v[1]), float(v[2])};
+    }
+    if (tag == "float") return Vec3{float(number(f, p))};
+    if (tag == "spectrum") {
+      if (value.find(':') == std::string::npos) {
+        const auto v = numbersIn(value);
+        if (v.size() != 1) fail(f, p, "expected a value or wavelength:value pairs");
+        return Vec3{float(v[0])};
+      }
+      return bandAverages(f, p, value);
+    }
+    if (tag == "texture" || tag == "ref") return std::nullopt;
+    fail(f, p, "expected a colour");
+  }
+  // A sampled spectrum as RGB: its mean over 580–700 nm, 490–580 nm and 400–490 nm (a stand-in
+  // for integrating against the colour matching functions), linear between the samples.
+  Vec3 bandAverages(const XmlFile& f, const Node& p, const std::string& value) {
+    std::vector<std::pair<double, double>> samples;
+    std::string t = value;
+    std::replace(t.begin(), t.end(), ',', ' ');
+    std::istringstream in(t);
+    for (std::string pair; in >> pair;) {
+      const size_t colon = pair.find(':');
+      if (colon == std::string::npos) fail(f, p, fmt::format("'{}' is not wavelength:value", pair));
+      char* end1 = nullptr;
+      char* end2 = nullptr;
+      const std::string l = pair.substr(0, colon), v = pair.substr(colon + 1);
+      const double wavelength = std::strtod(l.c_str(), &end1),
+                   value = std::strtod(v.c_str(), &end2);
+      if (l.empty() || v.empty() || *end1 || *end2 || !std::isfinite(wavelength) ||
+          !std::isfinite(value))
+        fail(f, p, fmt::format("'{}' is not wavelength:value", pair));
+      samples.emplace_back(wavelength, value);
+    }
+    if (samples.empty()) fail(f, p, "no wavelength:value pairs");
+    std::sort(samples.begin(), samples.end());
+    auto at = [&](double l) {
+      if (l <= samples.front().first) return samples.front().second;
+      if (l >= samples.back().first) return samples.back().second;
+      const auto hi = std::lower_bound(samples.begin(), samples.end(), std::pair{l, -1e300});
+      const auto lo = hi - 1;
+      return lo->second + (hi->second - lo->second) * (l - lo->first) / (hi->first - lo->first);
+    };
+    auto band = [&](double a, double b) {
+      double sum = 0;
+      int n = 0;
+      for (double l = a + 2.5; l < b; l += 5, ++n) sum += at(l);
+      return float(sum / n);
+    };
+    if (!warnedSpectra_) {
+      warn(f, p,
+           "sampled spectra are reduced to RGB by band averages (580-700, 490-580, 400-490 nm)");
+      warnedSpectra_ = true;
+    }
+    return {band(580, 700), band(490, 580), band(400, 490)};
+  }
+
+  // A to_world-style <transform>: its steps applied in order.
+  Transform transform(const XmlFile& f, const Node& t) {
+    Transform m;
+    for (const Node& step : t.children()) {
+      if (step.type() != pugi::node_element) continue;
+      const std::string kind = step.name();
+      Transform s;
+      if (kind == "translate") {
+        s = Transform::translate(pointOf(f, step));
+      } else if (kind == "scale") {
+        auto factor = [&](const char* a) {
+          return step.attribute(a) ? float(number(f, step, a)) : 1.0f;
+        };
+        const Vec3 v = step.attribute("value") ? pointOf(f, step)
+                                               : Vec3{factor("x"), factor("y"), factor("z")};
+        if (v.x == 0 || v.y == 0 || v.z == 0) fail(f, step, "scale by zero");
+        s = Transform::scale(v);
+      } else if (kind == "rotate") {
+        const Vec3 axis = step.attribute("axis") ? [&] {
+          const auto v = numbersIn(attribute(f, step, "axis"));
+          if (v.size() != 3) fail(f, step, "expected an axis of 3 numbers");
+          return Vec3{float(v[0]), float(v[1]), float(v[2])};
+        }()
+                                                 : pointOf(f, step);
+        if (!(length(axis) > 0)) fail(f, step, "rotation about the zero vector");
+        s = Transform::rotate(axis, float(number(f, step, "angle")));
+      } else if (kind == "matrix") {
+        const auto v = numbersIn(attribute(f, step, "value"));
+        if (v.size() != 16 && v.size() != 9) fail(f, step, "expected 16 (or 9) numbers");
+        Matrix4 mat = Matrix4::identity();
+        const int n = v.size() == 16 ? 4 : 3;
+        for (int r = 0; r < n; ++r)
+          for (int c = 0; c < n; ++c) mat.m[r][c] = float(v[size_t(r * n + c)]);
+        Matrix4 inv;
+        if (!mat.inverse(&inv)) fail(f, step, "the matrix is singular");
+        s = Transform(mat, inv);
+      } else if (kind == "lookat") {
+        s = lookAt(f, step);
+      } else {
+        fail(f, step, fmt::format("unknown transform step <{}>", kind));
+      }
+      m = m.then(s);
+    }
+    return m;
+  }
+  // Mitsuba's look_at: +z towards the target, +x = up × z (its "left"), +y the new up.
+  Transform lookAt(const XmlFile& f, const Node& step) {
+    auto vec = [&](const char* a) {
+      const auto v = numbersIn(attribute(f, step, a));
+      if (v.size() != 3) fail(f, step, fmt::format("'{}' needs 3 numbers", a));
+      return Vec3{float(v[0]), float(v[1]), float(v[2])};
+    };
+    const Vec3 origin = vec("origin"), target = vec("target");
+    const Vec3 up = step.attribute("up") ? vec("up") : Vec3{0, 1, 0};
+    const Vec3 dir = normalize(target - origin);
+    const Vec3 left = cross(up, dir);
+    if (!(length(left) > 0)) fail(f, step, "the up vector is parallel to the view direction");
+    const Vec3 x = normalize(left), y = cross(dir, x);
+    Matrix4 m = Matrix4::identity();
+    for (int r = 0; r < 3; ++r)
+      m.m[r][0] = x[r], m.m[r][1] = y[r], m.m[r][2] = dir[r], m.m[r][3] = origin[r];
+    Matrix4 inv;
+    m.inverse(&inv);
+    return {m, inv};
+  }
+  Transform toWorld(const XmlFile& f, const Node& n) {
+    const Node t = property(n, "to_world");
+    return t ? transform(f, t) : Transform();
+  }
+
+  fs::path resolve(const XmlFile& f, const Node& n, const std::string& name) {
+    // Beside the file that names it, beside the main scene file (fragments name paths from
+    // there), then along the <path> entries.
+    std::error_code ec;
+    for (const fs::path& dir : {f.path.parent_path(), root_})
+      if (fs::is_regular_file(dir / name, ec)) return dir / name;
+    for (const fs::path& dir : searchPaths_)
+      if (fs::is_regular_file(dir / name, ec)) return dir / name;
+    fail(f, n, fmt::format("cannot find the file '{}'", name));
+  }
+  std::string relative(const fs::path& path) const {
+    return path.lexically_normal().lexically_relative(root_.lexically_normal()).generic_string();
+  }
+
+  void warnUnread(const XmlFile& f, const Node& n) {
+    for (const Node& c : n.children())
+      if (c.type() == pugi::node_element && c.attribute("name") &&
+          !read_.count(c.internal_object()))
+        warn(f, c, fmt::format("'{}' is not supported; ignored", c.attribute("name").as_string()));
+  }
+
+  void element(const Node& n, const XmlFile& f, int depth) {
+    const std::string tag = n.name();
+    if (tag == "default") {
+      defaults_.emplace(n.attribute("name").as_string(), n.attribute("value").as_string());
+    } else if (tag == "include") {
+      parseFile(resolve(f, n, attribute(f, n, "filename")), depth + 1);
+    } else if (tag == "path") {
+      searchPaths_.push_back(f.path.parent_path() / attribute(f, n, "value"));
+    } else if (tag == "integrator") {
+      integrator(f, n);
+    } else if (tag == "sensor") {
+      sensor(f, n);
+    } else if (tag == "bsdf") {
+      const std::string id = n.attribute("id").as_string();
+      if (id.empty()) warn(f, n, "a top-level BSDF without an id is never used");
+      bsdfs_[id] = bsdf(f, n);
+    } else if (tag == "texture") {
+      textures_[n.attribute("id").as_string()] = texture(f, n);
+    } else if (tag == "emitter") {
+      if (attribute(f, n, "type") == "area")
+        areaEmitters_[n.attribute("id").as_string()] = areaRadiance(f, n);
+      else
+        emitter(f, n);
+    } else if (tag == "shape") {
+      // References may point forward, or into files included later: shapes wait until every
+      // file is read.
+      pendingShapes_.emplace_back(&f, n);
+    } else {
+      warn(f, n, "not supported; ignored");
+    }
+  }
+
+  void integrator(const XmlFile& f, const Node& n) {
+    const std::string type = attribute(f, n, "type");
+    int depth = integerProperty(f, n, "max_depth", -1, -1, 1 << 30);
+    if (type == "direct") {
+      depth = 2;  // emitters seen directly and one bounce of their light
+      property(n, "emitter_samples"), property(n, "bsdf_samples");
+    } else if (type != "path") {
+      warn(f, n, fmt::format("integrator '{}' is stood in for by the path tracer", type));
+    }
+    // Mitsuba counts the camera ray as a bounce: its max_depth 2 is Kousen's 1 (direct light);
+    // −1 (no limit) becomes Kousen's 100, with Russian roulette ending paths long before.
+    render_ = json{{"integrator", "path"}, {"max_depth", depth < 0 ? 100 : std::max(0, depth - 1)}};
+    property(n, "rr_depth"), property(n, "hide_emitters");
+    warnUnread(f, n);
+  }
+
+  void sensor(const XmlFile& f, const Node& n) {
+    const std::string type = attribute(f, n, "type");
+    if (type != "perspective" && type != "thinlens")
+      warn(f, n, fmt::format("sensor '{}' is stood in for by a perspective camera", type));
+    if (const Node film = n.child("film")) {
+      width_ = integerProperty(f, film, "width", 768, 1, 1 << 30);
+      height_ = integerProperty(f, film, "height", 576, 1, 1 << 30);
+      image_["width"] = width_, image_["height"] = height_;
+      if (const Node filter = film.child("rfilter")) image_["filter"] = rfilter(f, filter);
+      property(film, "pixel_format"), property(film, "file_format"),
+          property(film, "component_format");
+      warnUnread(f, film);
+    }
+    if (const Node sampler = n.child("sampler")) {
+      image_["spp"] = integerProperty(f, sampler, "sample_count", 4, 1, 1 << 30);
+      property(sampler, "seed");
+      warnUnread(f, sampler);
+    }
+    const double fov = numberProperty(f, n, "fov", 45) * std::numbers::pi / 180,
+                 t = std::tan(fov / 2);
+    std::string axis = stringProperty(f, n, "fov_axis", "x");
+    if (axis == "smaller") axis = width_ < height_ ? "x" : "y";
+    if (axis == "larger") axis = width_ < height_ ? "y" : "x";
+    const double aspect = double(width_) / height_;
+    double right = t, top = t / aspect;
+    if (axis == "y") top = t, right = t * aspect;
+    if (axis == "diagonal") {
+      const double d = std::hypot(double(width_), double(height_));
+      right = t * width_ / d, top = t * height_ / d;
+    }
+    // Mitsuba's image right is the camera's −x (look_at's +x is "left").
+    camera_ = importedCamera(toWorld(f, n), {-1, 0, 0}, right, top);
+    if (type == "thinlens") {
+      camera_["aperture"] = numberProperty(f, n, "aperture_radius", 0);
+      camera_["focus_distance"] = numberProperty(f, n, "focus_distance", 0);
+    } else {
+      property(n, "focus_distance");
+    }
+    property(n, "near_clip"), property(n, "far_clip");
+    warnUnread(f, n);
+  }
+
+  json rfilter(const XmlFile& f, const Node& n) {
+    const std::string type = attribute(f, n, "type");
+    if (type == "box") return json{{"type", "box"}, {"radius", 0.5}};
+    if (type == "tent")
+      return json{{"type", "tent"}, {"radius", numberProperty(f, n, "radius", 1)}};
+    if (type == "gaussian") {
+      property(n, "stddev");
+      return "gaussian";
+    }
+    if (type != "mitchell")
+      warn(f, n, fmt::format("filter '{}' is stood in for by 'gaussian'", type));
+    return type == "mitchell" ? json("mitchell") : json("gaussian");
+  }
+
+  double ior(const XmlFile& f, const Node& n, const std::string& name, double fallback) {
+    const Node p = property(n, name);
+    if (!p) return fallback;
+    if (std::string(p.name()) == "string") {
+      const std::string v = attribute(f, p, "value");
+      for (const auto& [known, value] : kNamedIors)
+        if (v == known) return value;
+      fail(f, p, fmt::format("unknown index of refraction '{}'", v));
+    }
+    return number(f, p);
+  }
+  double alpha(const XmlFile& f, const Node& n) {
+    if (stringProperty(f, n, "distribution", "beckmann") == "beckmann" && !warnedBeckmann_) {
+      warn(f, n, "Beckmann microfacets are rendered as GGX of the same alpha");
+      warnedBeckmann_ = true;
+    }
+    const Node u = property(n, "alpha_u");
+    double a = numberProperty(f, n, "alpha", 0.1);
+    if (u) {
+      const double au = number(f, u), av = numberProperty(f, n, "alpha_v", au);
+      if (au != av) warn(f, n, "anisotropic roughness is stood in for by the mean alpha");
+      a = 0.5 * (au + av);
+    }
+    property(n, "sample_visible");
+    return std::clamp(a, 0.0, 1.0);
+  }
+  // A colour property or a texture of one, as Kousen material keys `key` (or `texture`).
+  void colourOrTexture(const XmlFile& f, const Node& n, const std::string& name, Vec3 fallback,
+                       json& m) {
+    const Node p = property(n, name);
+    if (p && std::string(p.name()) == "texture") {
+      m["texture"] = texture(f, p);
+      return;
+    }
+    if (p && std::string(p.name()) == "ref") {
+      const auto it = textures_.find(p.attribute("id").as_string());
+      if (it == textures_.end())
+        fail(f, p, fmt::format("no texture with id '{}'", p.attribute("id").as_string()));
+      m["texture"] = it->second;
+      return;
+    }
+    if (p) read_.erase(p.internal_object());  // colour() marks it again
+    m["diffuse"] = vec3Json(colour(f, n, name).value_or(fallback));
+  }
+
+  json bsdf(const XmlFile& f, const Node& n) {
+    const std::string type = attribute(f, n, "type");
+    json m;
+    if (type == "twosided") {  // Kousen's surfaces are two-sided already
+      const Node inner = n.child("bsdf");
+      if (!inner) fail(f, n, "twosided needs a <bsdf> inside");
+      return bsdf(f, inner);
+    }
+    if (type == "diffuse") {
+      colourOrTexture(f, n, "reflectance", Vec3{0.5f}, m);
+    } else if (type == "conductor" || type == "roughconductor") {
+      m["diffuse"] = 0;
+      const std::string material = stringProperty(f, n, "material", "none");
+      const auto eta = colour(f, n, "eta"), k = colour(f, n, "k");
+      if (eta || k) {
+        m["eta"] = vec3Json(eta.value_or(Vec3{0.0f})), m["k"] = vec3Json(k.value_or(Vec3{1.0f}));
+      } else if (material == "none") {
+        m["reflect"] = 1;
+      } else if (auto index = metalIndex(material)) {
+        m["eta"] = vec3Json(index->first), m["k"] = vec3Json(index->second);
+      } else {
+        warn(f, n, fmt::format("conductor '{}' is not known; stood in for by gold", material));
+        const auto gold = *metalIndex("Au");
+        m["eta"] = vec3Json(gold.first), m["k"] = vec3Json(gold.second);
+      }
+      if (type == "roughconductor") m["roughness"] = alpha(f, n);
+      property(n, "specular_reflectance");
+    } else if (type == "dielectric" || type == "roughdielectric" || type == "thindielectric") {
+      const double ratio = ior(f, n, "int_ior", 1.5046) / ior(f, n, "ext_ior", 1.000277);
+      m = json{{"diffuse", 0}, {"transmit", 1}, {"ior", type == "thindielectric" ? 1.0 : ratio}};
+      if (type == "thindielectric")
+        warn(f, n, "thindielectric is stood in for by a see-through dielectric of index 1");
+      if (type == "roughdielectric") m["roughness"] = alpha(f, n);
+      property(n, "specular_reflectance"), property(n, "specular_transmittance");
+    } else if (type == "plastic" || type == "roughplastic") {
+      colourOrTexture(f, n, "diffuse_reflectance", Vec3{0.5f}, m);
+      const double ratio = ior(f, n, "int_ior", 1.49) / ior(f, n, "ext_ior", 1.000277);
+      m["coat"] = json{{"ior", std::max(1.0, ratio)},
+                       {"roughness", type == "roughplastic" ? alpha(f, n) : 0.0}};
+      property(n, "nonlinear"), property(n, "specular_reflectance");
+    } else {
+      warn(f, n, fmt::format("BSDF '{}' is stood in for by grey diffuse 0.5", type));
+      return json{{"diffuse", 0.5}};
+    }
+    warnUnread(f, n);
+    return m;
+  }
+
+  json texture(const XmlFile& f, const Node& n) {
+    const std::string type = attribute(f, n, "type");
+    if (type == "bitmap") {
+      const fs::path path = resolve(f, n, stringProperty(f, n, "filename", ""));
+      property(n, "filter_type"), property(n, "wrap_mode"), property(n, "raw");
+      warnUnread(f, n);
+      return json{{"type", "image"}, {"file", relative(path)}};
+    }
+    if (type == "checkerboard") {
+      const Vec3 a = colour(f, n, "color0").value_or(Vec3{0.4f}),
+                 b = colour(f, n, "color1").value_or(Vec3{0.2f});
+      double scale = 1;
+      if (const Node t = property(n, "to_uv")) {
+        const Transform uv = transform(f, t);
+        scale = length(uv.vector({1, 0, 0}));
+      }
+      warnUnread(f, n);
+      // Mitsuba's checkerboard alternates every half unit of uv (color0 at the origin).
+      return json{{"type", "checker"},
+                  {"scale", 2 * scale},
+                  {"colours", json::array({vec3Json(a), vec3Json(b)})}};
+    }
+    warn(f, n, fmt::format("texture '{}' is stood in for by a checkerboard", type));
+    return json{{"type", "checker"}};
+  }
+
+  Vec3 areaRadiance(const XmlFile& f, const Node& n) {
+    const Vec3 l = colour(f, n, "radiance").value_or(Vec3{1.0f});
+    warnUnread(f, n);
+    return l;
+  }
+
+  void emitter(const XmlFile& f, const Node& n) {
+    const std::string type = attribute(f, n, "type");
+    const Transform m = toWorld(f, n);
+    if (type == "point") {
+      Vec3 p = m.point({0, 0, 0});
+      if (const Node q = property(n, "position")) p = pointOf(f, q);
+      lights_.push_back(
+          json{{"type", "point"},
+               {"position", vec3Json(p)},
+               {"intensity", vec3Json(colour(f, n, "intensity").value_or(Vec3{1.0f}))},
+               {"attenuation", {0, 0, 1}}});
+    } else if (type == "spot") {
+      const double cutoff = numberProperty(f, n, "cutoff_angle", 20);
+      lights_.push_back(
+          json{{"type", "spot"},
+               {"position", vec3Json(m.point({0, 0, 0}))},
+               {"direction", vec3Json(m.vector({0, 0, 1}))},
+               {"intensity", vec3Json(colour(f, n, "intensity").value_or(Vec3{1.0f}))},
+               {"angle", cutoff},
+               {"inner_angle", std::min(cutoff, numberProperty(f, n, "beam_width", cutoff * 0.75))},
+               {"attenuation", {0, 0, 1}}});
+    } else if (type == "directional") {
+      Vec3 d = m.vector({0, 0, 1});
+      if (const Node q = property(n, "direction")) d = pointOf(f, q);
+      lights_.push_back(
+          json{{"type", "directional"},
+               {"direction", vec3Json(d)},
+               {"intensity", vec3Json(colour(f, n, "irradiance").value_or(Vec3{1.0f}))}});
+    } else if (type == "constant") {
+      background_ = colour(f, n, "radiance").value_or(Vec3{1.0f});
+    } else if (type == "envmap") {
+      // Mitsuba's latitude-longitude map looks along −z at its left edge, Kousen's at its
+      // centre column: half a turn about y between them.
+      const fs::path path = resolve(f, n, stringProperty(f, n, "filename", ""));
+      environment_ = json{{"file", relative(path)},
+                          {"scale", numberProperty(f, n, "scale", 1)},
+                          {"transform", transformJson(Transform::rotate({0, 1, 0}, 180).then(m))}};
+    } else {
+      warn(f, n, fmt::format("emitter '{}' is not supported; left out", type));
+      return;
+    }
+    warnUnread(f, n);
+  }
+
+  void shape(const XmlFile& f, const Node& n) {
+    const std::string type = attribute(f, n, "type");
+    json material = json{{"diffuse", 0.5}};
+    std::optional<Vec3> radiance;
+    for (const Node& c : n.children()) {
+      const std::string tag = c.name();
+      if (tag == "bsdf" || tag == "emitter" || tag == "ref") read_.insert(c.internal_object());
+      if (tag == "bsdf") {
+        material = bsdf(f, c);
+      } else if (tag == "emitter") {
+        if (attribute(f, c, "type") != "area") fail(f, c, "a shape can only hold an area emitter");
+        radiance = areaRadiance(f, c);
+      } else if (tag == "ref") {
+        const std::string id = c.attribute("id").as_string();
+        if (auto b = bsdfs_.find(id); b != bsdfs_.end())
+          material = b->second;
+        else if (auto e = areaEmitters_.find(id); e != areaEmitters_.end())
+          radiance = e->second;
+        else
+          fail(f, c, fmt::format("no BSDF or area emitter with id '{}'", id));
+      }
+    }
+    if (radiance) material["emission"] = vec3Json(*radiance), material["emission_sides"] = "front";
+    const Transform m = toWorld(f, n);
+    const bool flip = boolProperty(f, n, "flip_normals", false);
+    json object;
+    if (type == "obj" || type == "ply") {
+      const fs::path path = resolve(f, n, stringProperty(f, n, "filename", ""));
+      object = json{{"type", "mesh"}, {"file", relative(path)}};
+      if (boolProperty(f, n, "face_normals", false))
+        warn(f, n, "face_normals: the file's vertex normals are kept");
+    } else if (type == "rectangle" || type == "cube" || type == "disk") {
+      object = json{{"type", "mesh"}};
+      builtinMesh(type, object);
+    } else if (type == "sphere") {
+      Vec3 c{0.0f};
+      if (const Node q = property(n, "center")) c = pointOf(f, q);
+      const double r = numberProperty(f, n, "radius", 1);
+      const float s = length(m.vector({1, 0, 0}));
+      if (radiance && flip) material["emission_sides"] = "back";
+      objects_.push_back(json{{"type", "sphere"},
+                              {"center", vec3Json(m.point(c))},
+                              {"radius", r * s},
+                              {"material", material}});
+      warnUnread(f, n);
+      return;
+    } else {
+      warn(f, n, fmt::format("shape '{}' is not supported; left out", type));
+      return;
+    }
+    if (!m.isIdentity()) object["transform"] = transformJson(m);
+    object["face_normals"] = true;
+    if (flip) object["reverse_winding"] = true;
+    object["material"] = material;
+    objects_.push_back(std::move(object));
+    warnUnread(f, n);
+  }
+
+  // Mitsuba's built-in shapes, before to_world: the square [−1, 1]² and the unit disc in the
+  // z = 0 plane facing +z, the cube [−1, 1]³ facing out.
+  static void builtinMesh(const std::string& type, json& object) {
+    std::vector<float> p;
+    std::vector<uint32_t> idx;
+    if (type == "rectangle") {
+      p = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+      idx = {0, 1, 2, 0, 2, 3};
+      object["uvs"] = {0, 0, 1, 0, 1, 1, 0, 1};
+    } else if (type == "disk") {
+      constexpr int kSegments = 64;
+      p = {0, 0, 0};
+      for (int k = 0; k < kSegments; ++k) {
+        const float a = 2 * std::numbers::pi_v<float> * float(k) / kSegments;
+        p.insert(p.end(), {std::cos(a), std::sin(a), 0});
+        idx.insert(idx.end(), {0u, uint32_t(1 + k), uint32_t(1 + (k + 1) % kSegments)});
+      }
+    } else {  // cube: each face a square of its own, wound to face out
+      for (int axis = 0; axis < 3; ++axis)
+        for (float side : {-1.0f, 1.0f}) {
+          const uint32_t base = uint32_t(p.size() / 3);
+          const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+          for (auto [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+            float q[3];
+            q[axis] = side, q[u] = float(a), q[v] = float(b);
+            p.insert(p.end(), {q[0], q[1], q[2]});
+          }
+          if (side > 0)
+            idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+          else
+            idx.insert(idx.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
+        }
+    }
+    object["positions"] = p;
+    object["indices"] = idx;
+  }
+
+  fs::path root_;
+  std::vector<std::string>* warnings_;
+  std::vector<std::unique_ptr<XmlFile>> files_;
+  std::map<std::string, std::string> defaults_;
+  std::map<std::string, json> bsdfs_, textures_;
+  std::map<std::string, Vec3> areaEmitters_;
+  std::vector<std::pair<const XmlFile*, Node>> pendingShapes_;
+  std::vector<fs::path> searchPaths_;
+  std::set<const void*> read_;  // property elements some reader looked at
+  bool warnedSpectra_ = false, warnedBeckmann_ = false;
+  int width_ = 768, height_ = 576;
+  json camera_, image_ = json{{"width", 768}, {"height", 576}, {"spp", 4}},
+                render_ = json{{"integrator", "path"}, {"max_depth", 100}};
+  json objects_ = json::array(), lights_ = json::array(), environment_;
+  Vec3 background_{0.0f};
+};
+
+}  // namespace
+
+json importMitsuba(const fs::path& file, std::vector<std::string>* warnings) {
+  Importer importer(file.parent_path(), warnings);
+  importer.parseFile(file, 0);
+  return importer.result();
+}
+
+}  // namespace kousen
