@@ -160,7 +160,8 @@ TEST(Bsdf, ChiSquareCatchesAWrongDensity) {
   // The sampler of α = 0.3 against the density of α = 0.36, and a density without the masking
   // term G1 in its visible normals: both refused.
   const Vec3 wo = outgoing(0.5f);
-  const Bsdf rough(whiteMirror(0.3f), {}, wo, true), rougher(whiteMirror(0.36f), {}, wo, true);
+  const Material a = whiteMirror(0.3f), b = whiteMirror(0.36f);
+  const Bsdf rough(a, {}, wo, true), rougher(b, {}, wo, true);
   auto sample = [&](std::mt19937& rng) { return sampleDirection(rough, rng); };
   EXPECT_LT(chiSquarePValue(
                 sample, [&](const Vec3& wi) { return rougher.pdf(wi); }, 400000),
@@ -257,7 +258,8 @@ TEST(Bsdf, RoughTransmissionObeysSnellOnAverage) {
   // A narrow rough glass lobe refracts about Snell's direction, sin θt = sin θi / η, on the far
   // side of the normal (the median: GGX's long tails scatter a few samples widely).
   const Vec3 wo = outgoing(0.6f);
-  const Bsdf bsdf(glass(0.01f), {}, wo, true);
+  const Material m = glass(0.01f);
+  const Bsdf bsdf(m, {}, wo, true);
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0, 1);
   std::vector<float> sines;

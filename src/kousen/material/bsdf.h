@@ -32,6 +32,8 @@ class Bsdf {
   // `entering`: wo is on the outside of the surface (the geometric normal's side), so that
   // refraction goes from vacuum into `ior`.
   Bsdf(const Material& m, const Vec2& uv, const Vec3& wo, bool entering);
+  // The material is referred to, not copied: it must outlive the Bsdf.
+  Bsdf(Material&&, const Vec2&, const Vec3&, bool) = delete;
 
   Rgb f(const Vec3& wi) const;      // the non-delta lobes
   float pdf(const Vec3& wi) const;  // density of sample() for non-delta directions
