@@ -22,10 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
+const std::string kScratch = "MitsubaImport";
+fs::path scratchDir() { return test::tempDir(kScratch); }
+
 json importXml(const std::string& body, std::vector<std::string>* warnings = nullptr,
                const std::string& name = "scene.xml") {
   return importMitsuba(
-      test::writeTemp("MitsubaImport", name, "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n"),
+      test::writeTemp(kScratch, name, "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n"),
       warnings);
 }
 
@@ -76,12 +79,10 @@ TEST(MitsubaImport, MatricesAreRowMajorAndEnvmapsLookAlongMinusZAtTheirLeftEdge)
   // An 8 × 4 map bright only in its first column: Mitsuba looks that way along −z.
   Image map(8, 4);
   for (int y = 0; y < 4; ++y) map.at(0, y) = Rgb{1.0f};
-  fs::create_directories(fs::temp_directory_path() / "kousen-MitsubaImport");
-  writeImage(map, fs::temp_directory_path() / "kousen-MitsubaImport" / "sky.pfm");
+  writeImage(map, scratchDir() / "sky.pfm");
   const json withSky =
       importXml(R"(<emitter type="envmap"><string name="filename" value="sky.pfm"/></emitter>)");
-  const Scene s = loadSceneFromJson(withSky, "imported",
-                                    fs::temp_directory_path() / "kousen-MitsubaImport", nullptr);
+  const Scene s = loadSceneFromJson(withSky, "imported", scratchDir(), nullptr);
   ASSERT_TRUE(s.environment);
   EXPECT_GT(s.environment->radiance({0, 0, -1}).x, 0.4f);
   EXPECT_LT(s.environment->radiance({0, 0, 1}).x, 1e-6f);
@@ -116,7 +117,7 @@ TEST(MitsubaImport, BsdfsMapToKousensMaterials) {
 }
 
 TEST(MitsubaImport, ReferencesMayPointForwardAndIntoIncludes) {
-  test::writeTemp("MitsubaImport", "part.xml", R"(<scene version="3.0.0">
+  test::writeTemp(kScratch, "part.xml", R"(<scene version="3.0.0">
     <shape type="rectangle"><ref id="later"/><ref id="light"/></shape></scene>)");
   const json scene = importXml(R"(<default name="r" value="0.25"/>
     <include filename="part.xml"/>

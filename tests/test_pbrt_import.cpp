@@ -20,16 +20,18 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
+const std::string kScratch = "PbrtImport";
+fs::path scratchDir() { return test::tempDir(kScratch); }
+
 json importText(const std::string& text, std::vector<std::string>* warnings = nullptr,
                 const std::string& name = "scene.pbrt") {
-  return importPbrt(test::writeTemp("PbrtImport", name, text), warnings);
+  return importPbrt(test::writeTemp(kScratch, name, text), warnings);
 }
 
 Vec3 vec(const json& j) { return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()}; }
 
 Image render(const json& scene, int threads = 1) {
-  const Scene s = loadSceneFromJson(scene, "imported",
-                                    fs::temp_directory_path() / "kousen-PbrtImport", nullptr);
+  const Scene s = loadSceneFromJson(scene, "imported", scratchDir(), nullptr);
   return test::renderWith(s, PathIntegrator(s), threads).image;
 }
 
@@ -178,7 +180,7 @@ TEST(PbrtImport, ObjectInstancesPlaceTheirShapesAgain) {
 }
 
 TEST(PbrtImport, IncludesResolveBesideTheFileAndCyclesAreRefused) {
-  test::writeTemp("PbrtImport", "part.pbrt", "Shape \"sphere\" \"float radius\" [ 2 ]\n");
+  test::writeTemp(kScratch, "part.pbrt", "Shape \"sphere\" \"float radius\" [ 2 ]\n");
   const json scene = importText("WorldBegin\nInclude \"part.pbrt\"\n");
   EXPECT_EQ(scene["objects"][0]["radius"], 2);
   EXPECT_THROW(importText("Include \"loop.pbrt\"\n", nullptr, "loop.pbrt"), InputError);

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -11,13 +13,21 @@
 
 namespace kousen::test {
 
-// Writes `bytes` to a file `name` in a scratch folder of the given test suite's own.
+// A scratch folder of the given test suite's own, and of this process's: ctest runs tests in
+// parallel processes, which must not overwrite each other's files of the same name.
+inline std::filesystem::path tempDir(const std::string& suite) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("kousen-" + suite + "-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Writes `bytes` to a file `name` in the suite's scratch folder.
 inline std::filesystem::path writeTemp(const std::string& suite, const std::string& name,
                                        const std::string& bytes) {
-  const auto dir = std::filesystem::temp_directory_path() / ("kousen-" + suite);
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir / name, std::ios::binary) << bytes;
-  return dir / name;
+  const auto path = tempDir(suite) / name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
 }
 
 inline Scene sceneFromJson(const std::string& json) {
