@@ -12,7 +12,7 @@ add_library(kousen_core
   kousen/accel/linear.cpp
   kousen/accel/bvh_tree.cpp
   kousen/accel/bvh.cpp
-  kousen/accel/bvh4.cpp
+  kousen/accel/bvh8.cpp
   kousen/accel/ray_batch.cpp
   kousen/camera/camera.cpp
   kousen/light/light.cpp

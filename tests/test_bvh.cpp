@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <random>
 
@@ -206,6 +207,20 @@ TEST(Bvh, RayInAFacePlaneOfABoxStillFindsItsHit) {
   }
 }
 
+// The mesh tree's watertight test against the lecture's Möller–Trumbore on the same triangle.
+// `triangleOf` maps the reference's primitives, in order, to the mesh's triangle indices.
+void expectSameHit(const ShapeHit& tree, const LinearAggregate& reference, const Hit& hit,
+                   const std::vector<uint32_t>& triangleOf, int ray) {
+  const auto prims = reference.primitives();
+  const size_t slot = size_t(std::find(prims.begin(), prims.end(), hit.primitive) - prims.begin());
+  ASSERT_LT(slot, triangleOf.size());
+  EXPECT_EQ(tree.index, triangleOf[slot]) << "ray " << ray;
+  // Relative to t, and to the coordinates' scale (about 10 here) for hits near the ray's origin.
+  EXPECT_NEAR(tree.t, hit.shapeHit.t, 1e-5f * (hit.shapeHit.t + 1)) << "ray " << ray;
+  EXPECT_NEAR(tree.u, hit.shapeHit.u, 1e-4f) << "ray " << ray;
+  EXPECT_NEAR(tree.v, hit.shapeHit.v, 1e-4f) << "ray " << ray;
+}
+
 TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
   const std::filesystem::path file = KOUSEN_SHARED_DIR "/data/meshes/stanford-bunny.obj";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << "../shared/data is not present";
@@ -214,15 +229,18 @@ TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
   Material m;
   std::vector<std::unique_ptr<Shape>> shapes;
   std::vector<Primitive> prims;
+  std::vector<uint32_t> triangleOf;
   for (uint32_t t = 0; t < obj.mesh->triangleCount(); ++t) {
     if (obj.mesh->isDegenerate(t)) continue;
     shapes.push_back(std::make_unique<Triangle>(obj.mesh, t));
     prims.push_back({shapes.back().get(), &m});
+    triangleOf.push_back(t);
   }
   const BvhAggregate bvh(prims);
   expectInvariants(bvh, prims.size());
   expectAgreement(prims, 8, 1500);
-  // And the mesh as one shape with its four-wide tree: the same nearest t, ray by ray.
+  // And the mesh as one shape with its eight-wide tree and watertight triangle test: the same
+  // nearest triangle, t and (u, v), ray by ray, up to the rounding of two different formulas.
   const MeshShape shape(obj.mesh);
   const LinearAggregate reference(prims);
   std::mt19937 rng(31);
@@ -237,7 +255,7 @@ TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
     EXPECT_EQ(shape.occluded(ray), bool(b)) << "ray " << i;
     if (a) {
       ++hits;
-      EXPECT_EQ(a->t, b->shapeHit.t) << "ray " << i;
+      expectSameHit(*a, reference, *b, triangleOf, i);
     }
   }
   EXPECT_GT(hits, 200);
@@ -260,9 +278,11 @@ TEST(MeshShape, BottomLevelTreeAgreesWithTriangleByTriangle) {
   Material m;
   std::vector<std::unique_ptr<Shape>> owned;
   std::vector<Primitive> prims;
+  std::vector<uint32_t> triangleOf;
   for (uint32_t t = 0; t < mesh->triangleCount(); ++t) {
     owned.push_back(std::make_unique<Triangle>(mesh, t));
     prims.push_back({owned.back().get(), &m});
+    triangleOf.push_back(t);
   }
   const LinearAggregate reference(prims);
   std::normal_distribution<float> g;
@@ -276,7 +296,7 @@ TEST(MeshShape, BottomLevelTreeAgreesWithTriangleByTriangle) {
     EXPECT_EQ(shape.occluded(ray), bool(b)) << "ray " << i;
     if (!a) continue;
     ++hits;
-    EXPECT_EQ(a->t, b->shapeHit.t) << "ray " << i;
+    expectSameHit(*a, reference, *b, triangleOf, i);
     // The index names the triangle that was hit: its surface lies at the hit point.
     const SurfaceInteraction si = shape.surface(ray, *a);
     EXPECT_LT(length(si.p - ray.at(a->t)), 1e-3f) << "ray " << i;
@@ -300,6 +320,45 @@ TEST(MeshShape, RaysFromInsideAClosedSphereFarFromTheOriginDoNotEscape) {
     escaped += !sphere.intersect(ray);
   }
   EXPECT_LE(escaped, int(rays * 2e-5)) << escaped << " of " << rays << " rays escaped";
+}
+
+// Rays through the shared diagonal of planar quads (exact integer corners far from the
+// origin, where a float has 1/64 of resolution), from well off their plane: every ray crosses
+// the quad, so one of its two triangles must report the hit. The watertight test decides a
+// shared edge the same way from both triangles; the lecture's Möller–Trumbore, which tests
+// each triangle on its own, lets some through (about 1e-4 here), so the case is not easy.
+TEST(MeshShape, RaysThroughTheSharedEdgeOfTwoTrianglesDoNotSlipBetweenThem) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1, 1), along(0.1f, 0.9f);
+  const Vec3 c{148376, 1234, -223423};
+  int rays = 0, escaped = 0, referenceEscaped = 0;
+  for (int quad = 0; quad < 200; ++quad) {
+    auto mesh = std::make_shared<TriangleMesh>();
+    Vec3 p[4];
+    for (int k = 0; k < 3; ++k)
+      p[k] = c + Vec3{std::round(u(rng) * 8), std::round(u(rng) * 8), std::round(u(rng) * 8)};
+    p[3] = p[1] + p[2] - p[0];  // exact: the quad is planar
+    const Vec3 n = cross(p[1] - p[0], p[2] - p[0]);
+    if (length(n) < 1) continue;  // (nearly) collinear corners
+    mesh->positions = {p[0], p[1], p[2], p[3]};
+    mesh->indices = {0, 1, 2, 2, 1, 3};
+    const MeshShape shape(mesh);
+    for (int i = 0; i < 2500; ++i) {
+      const Vec3 target = p[1] + (p[2] - p[1]) * along(rng);
+      const Vec3 o =
+          target + normalize(n) * (u(rng) > 0 ? 5.0f : -5.0f) + Vec3{u(rng), u(rng), u(rng)} * 3.0f;
+      const Ray ray{o, target - o};
+      ++rays;
+      escaped += !shape.intersect(ray) + !shape.occluded(ray);
+      referenceEscaped +=
+          !intersectTriangle(ray, p[0], p[1], p[2]) && !intersectTriangle(ray, p[2], p[1], p[3]);
+    }
+  }
+  EXPECT_GT(rays, 300000);
+  EXPECT_EQ(escaped, 0) << escaped << " of " << rays << " rays slipped through";
+  EXPECT_GT(referenceEscaped, 0) << "the case has become too easy to tell anything";
+  std::cout << "Möller–Trumbore lets " << referenceEscaped << " of the same " << rays
+            << " rays through\n";
 }
 
 // Instances of one mesh (its BVH shared) under non-uniform scales, rotations and translations,

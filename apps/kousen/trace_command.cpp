@@ -37,7 +37,7 @@ int runTrace(const TraceOptions& o) {
     std::vector<HitRecord> hits;
     for (int rep = 0; rep < o.reps; ++rep) {
       const auto start = std::chrono::steady_clock::now();
-      hits = traceBatch(mesh, rays, o.occluded, threads);
+      traceBatch(mesh, rays, o.occluded, threads, hits);
       times.push_back(secondsSince(start));
     }
     std::sort(times.begin(), times.end());

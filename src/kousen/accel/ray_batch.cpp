@@ -84,7 +84,14 @@ void writeHits(const std::filesystem::path& path, const std::vector<HitRecord>& 
 
 std::vector<HitRecord> traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays,
                                   bool occlusion, int threads) {
-  std::vector<HitRecord> hits(rays.size());
+  std::vector<HitRecord> hits;
+  traceBatch(mesh, rays, occlusion, threads, hits);
+  return hits;
+}
+
+void traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays, bool occlusion,
+                int threads, std::vector<HitRecord>& hits) {
+  hits.resize(rays.size());
   parallelFor(rays.size(), 1024, threads, [&](size_t begin, size_t end) {
     for (size_t i = begin; i != end; ++i) {
       HitRecord& h = hits[i];
@@ -99,7 +106,6 @@ std::vector<HitRecord> traceBatch(const MeshShape& mesh, const std::vector<RayRe
       }
     }
   });
-  return hits;
 }
 
 bool hitsAgree(const HitRecord& a, const HitRecord& b) {

@@ -34,6 +34,10 @@ void writeHits(const std::filesystem::path& path, const std::vector<HitRecord>& 
 // component, or an empty interval, miss.
 std::vector<HitRecord> traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays,
                                   bool occlusion, int threads);
+// The same into `hits` (resized to the batch): repeated traces reuse one allocation, so that
+// timing them measures the tracing, not page faults.
+void traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays, bool occlusion,
+                int threads, std::vector<HitRecord>& hits);
 
 // Two answers agree when both miss (or are clear), both are occluded, or both hit with t equal
 // to a relative 1e-4 (rays.md).

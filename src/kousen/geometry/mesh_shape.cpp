@@ -13,7 +13,7 @@ MeshShape::MeshShape(std::shared_ptr<const TriangleMesh> mesh) : mesh_(std::move
     triangles.push_back(t);
     for (int k = 0; k < 3; ++k) bounds_.extend(mesh_->positions[mesh_->indices[3 * t + k]]);
   }
-  tree_ = Bvh4(*mesh_, triangles);
+  tree_ = Bvh8(*mesh_, triangles);
 }
 
 }  // namespace kousen

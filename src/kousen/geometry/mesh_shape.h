@@ -3,14 +3,14 @@
 #include <memory>
 #include <vector>
 
-#include "kousen/accel/bvh4.h"
+#include "kousen/accel/bvh8.h"
 #include "kousen/geometry/triangle.h"
 
 namespace kousen {
 
-// A whole triangle mesh as one shape, with a bottom-level four-wide BVH over its triangles:
+// A whole triangle mesh as one shape, with a bottom-level eight-wide BVH over its triangles:
 // the scene's hierarchy holds the mesh once, and a ray entering its box continues in this tree
-// (accel/bvh4.h). ShapeHit::index is the triangle's index in the mesh.
+// (accel/bvh8.h). ShapeHit::index is the triangle's index in the mesh.
 class MeshShape final : public Shape {
  public:
   explicit MeshShape(std::shared_ptr<const TriangleMesh> mesh);
@@ -36,7 +36,7 @@ class MeshShape final : public Shape {
 
  private:
   std::shared_ptr<const TriangleMesh> mesh_;
-  Bvh4 tree_;
+  Bvh8 tree_;
   Bounds3 bounds_;
   size_t degenerate_ = 0;
 };

@@ -1,0 +1,337 @@
+#include "kousen/accel/bvh8.h"
+
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#ifdef __SSE__
+#include <immintrin.h>
+#endif
+
+namespace kousen {
+
+namespace {
+
+using V8 = Bvh8::V8;
+using M8 = Bvh8::M8;
+using V4 = Bvh8::V4;
+using M4 = Bvh8::M4;
+
+inline V8 splat8(float v) { return V8{v, v, v, v, v, v, v, v}; }
+inline V4 splat4(float v) { return V4{v, v, v, v}; }
+
+inline int bits(M8 m) {
+#ifdef __AVX__
+  return _mm256_movemask_ps(__m256(m));
+#else
+  int b = 0;
+  for (int i = 0; i < 8; ++i) b |= (m[i] & 1) << i;
+  return b;
+#endif
+}
+
+inline int bits(M4 m) {
+#ifdef __SSE__
+  return _mm_movemask_ps(__m128(m));
+#else
+  return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
+#endif
+}
+
+inline V4 vabs(V4 v) { return V4(M4(v) & M4{INT_MAX, INT_MAX, INT_MAX, INT_MAX}); }
+inline V4 vmax(V4 a, V4 b) { return a > b ? a : b; }
+
+// The slab test of one ray against a node's eight boxes. The near plane of each axis is chosen
+// by the sign bit of the direction (so that −0 is handled like any negative component); the
+// exit is widened by the slab distances' rounding error so that hits on box faces are never
+// lost. A NaN slab distance (0·∞: a ray lying in a face's plane) leaves the interval as it is.
+struct BoxRay {
+  V8 o[3], invD[3];
+  int nearPlane[3], farPlane[3];
+
+  explicit BoxRay(const Ray& r) {
+    for (int a = 0; a < 3; ++a) {
+      o[a] = splat8(r.o[a]);
+      invD[a] = splat8(1 / r.d[a]);
+      const bool negative = std::signbit(r.d[a]);
+      nearPlane[a] = a + 3 * negative;
+      farPlane[a] = a + 3 * !negative;
+    }
+  }
+
+  struct Entered {
+    V8 t;
+    int mask;
+  };
+  Entered enter(const Bvh8::Node& n, float tMax) const {
+    V8 enter = splat8(0), exit = splat8(tMax);
+    const V8 widen = splat8(1 + 2 * gamma(3));
+    for (int a = 0; a < 3; ++a) {
+      const V8 tNear = (n.bounds[nearPlane[a]] - o[a]) * invD[a];
+      const V8 tFar = (n.bounds[farPlane[a]] - o[a]) * invD[a] * widen;
+      enter = tNear > enter ? tNear : enter;
+      exit = tFar < exit ? tFar : exit;
+    }
+    return {enter, bits(enter <= exit)};
+  }
+};
+
+// The ray in its own frame (Woop, Benthin & Wald 2013): kz is the axis of the direction's
+// largest component, and the shear takes the direction to (0, 0, 1).
+struct ShearedRay {
+  int kx, ky, kz;
+  V4 o[3], sx, sy, sz;
+
+  explicit ShearedRay(const Ray& r) {
+    const Vec3 a = abs(r.d);
+    kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
+    kx = (kz + 1) % 3;
+    ky = (kx + 1) % 3;
+    const float inv = 1 / r.d[kz];
+    sx = splat4(r.d[kx] * inv);
+    sy = splat4(r.d[ky] * inv);
+    sz = splat4(inv);
+    for (int k = 0; k < 3; ++k) o[k] = splat4(r.o[k]);
+  }
+};
+
+struct Lanes {
+  V4 t, u, v;
+  int valid;
+};
+
+// Four triangles against the ray, lane by lane; `valid` has a bit for each hit in (0, tMax).
+inline Lanes intersectPacket(const Bvh8::Packet& p, const ShearedRay& r, float tMax) {
+  V4 x[3], y[3], dz[3];
+  for (int k = 0; k < 3; ++k) {
+    dz[k] = p.p[k][r.kz] - r.o[r.kz];
+    x[k] = (p.p[k][r.kx] - r.o[r.kx]) - r.sx * dz[k];
+    y[k] = (p.p[k][r.ky] - r.o[r.ky]) - r.sy * dz[k];
+  }
+  // Edge functions: e[k] is the (scaled) barycentric coordinate of vertex k. A shared edge gives
+  // exactly opposite values in its two triangles, and a non-zero value has the exact sign.
+  V4 e[3] = {x[2] * y[1] - y[2] * x[1], x[0] * y[2] - y[0] * x[2], x[1] * y[0] - y[1] * x[0]};
+  auto inside = [&] {
+    return ((e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0)) | ((e[0] <= 0) & (e[1] <= 0) & (e[2] <= 0));
+  };
+  int valid = bits(inside());
+  if (!valid) return {V4{}, V4{}, V4{}, 0};
+  // A zero may be the rounding of a product difference: decide those lanes exactly.
+  if (const int zero = valid & bits((e[0] == 0) | (e[1] == 0) | (e[2] == 0))) {
+    for (int m = zero; m; m &= m - 1) {
+      const int l = __builtin_ctz(m);
+      for (int k = 0; k < 3; ++k) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        e[k][l] = float(double(x[j][l]) * y[i][l] - double(y[j][l]) * x[i][l]);
+      }
+    }
+    valid = bits(inside());
+    if (!valid) return {V4{}, V4{}, V4{}, 0};
+  }
+  const V4 det = e[0] + e[1] + e[2];
+  const V4 z[3] = {r.sz * dz[0], r.sz * dz[1], r.sz * dz[2]};
+  const V4 T = e[0] * z[0] + e[1] * z[1] + e[2] * z[2];
+  // t = T / det in (0, tMax) without dividing: compare with det's sign taken off both.
+  const M4 sign = M4(det) & M4{INT_MIN, INT_MIN, INT_MIN, INT_MIN};
+  const V4 tScaled = V4(M4(T) ^ sign), absDet = V4(M4(det) ^ sign);
+  valid &= bits((det != 0) & (tScaled > 0) & (tScaled < splat4(tMax) * absDet));
+  if (!valid) return {V4{}, V4{}, V4{}, 0};
+  const V4 invDet = splat4(1) / det;
+  const V4 t = T * invDet;
+  // A t within the rounding error of the computation is the ray's own surface (the bound of
+  // Pharr, Jakob & Humphreys, pbrt 3rd ed., 3.9.6, with the shear's z unscaled in the x and y
+  // terms: pbrt's form assumes |d| ≈ 1, and a ray moved into a scaled instance is not).
+  const V4 maxX = vmax(vmax(vabs(x[0]), vabs(x[1])), vabs(x[2]));
+  const V4 maxY = vmax(vmax(vabs(y[0]), vabs(y[1])), vabs(y[2]));
+  const V4 maxDz = vmax(vmax(vabs(dz[0]), vabs(dz[1])), vabs(dz[2]));
+  const V4 maxZ = maxDz * vabs(r.sz);
+  const V4 maxE = vmax(vmax(vabs(e[0]), vabs(e[1])), vabs(e[2]));
+  const V4 deltaX = splat4(gamma(5)) * (maxX + maxDz), deltaY = splat4(gamma(5)) * (maxY + maxDz);
+  const V4 deltaZ = splat4(gamma(3)) * maxZ;
+  const V4 deltaE = splat4(2) * (splat4(gamma(2)) * maxX * maxY + deltaY * maxX + deltaX * maxY);
+  const V4 deltaT =
+      splat4(3) * (splat4(gamma(3)) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * vabs(invDet);
+  valid &= bits(t > deltaT);
+  return {t, e[1] * invDet, e[2] * invDet, valid};
+}
+
+// Seven entries a level at most, in a tree at most 100 levels deep (bvh_tree.cpp bounds the
+// depth of the binary tree, and collapsing never deepens it).
+constexpr int kStackSize = 7 * 100 + 1;
+
+}  // namespace
+
+Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
+  if (triangles.empty()) return;
+  if (triangles.size() >= (size_t(1) << 27))
+    throw std::length_error("a mesh of 2^27 triangles or more is too large for one BVH");
+  std::vector<Bounds3> boxes;
+  boxes.reserve(triangles.size());
+  for (uint32_t t : triangles) {
+    Bounds3 b;
+    for (int k = 0; k < 3; ++k) b.extend(mesh.positions[mesh.indices[3 * t + k]]);
+    boxes.push_back(b);
+  }
+  const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4});
+  nodes_.reserve(tree.nodes().size() / 7 + 1);
+  packets_.reserve(triangles.size() / 3 + 1);
+  nodes_.push_back({});
+  collapse(tree, triangles, mesh, 0, 0);
+}
+
+void Bvh8::collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
+                    const TriangleMesh& mesh, uint32_t binaryNode, uint32_t into) {
+  const auto& bin = tree.nodes();
+  // Up to eight children: open the largest inner child until there are eight (or only leaves).
+  uint32_t kids[8];
+  int count = 0;
+  if (bin[binaryNode].count) {
+    kids[count++] = binaryNode;  // a tree that is a single leaf
+  } else {
+    kids[count++] = binaryNode + 1;
+    kids[count++] = bin[binaryNode].offset;
+    while (count < 8) {
+      int best = -1;
+      float bestArea = -1;
+      for (int i = 0; i < count; ++i) {
+        const BvhTree::Node& k = bin[kids[i]];
+        if (k.count) continue;
+        const Vec3 e = k.bounds.hi - k.bounds.lo;
+        const float area = e.x * e.y + e.y * e.z + e.z * e.x;
+        if (area > bestArea) bestArea = area, best = i;
+      }
+      if (best < 0) break;
+      const uint32_t open = kids[best];
+      kids[best] = open + 1;
+      kids[count++] = bin[open].offset;
+    }
+  }
+  Node node;
+  for (int a = 0; a < 3; ++a)
+    node.bounds[a] = splat8(kInfinity), node.bounds[a + 3] = splat8(-kInfinity);
+  for (int32_t& c : node.child) c = 0;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < count; ++i) {
+    const BvhTree::Node& k = bin[kids[i]];
+    for (int a = 0; a < 3; ++a)
+      node.bounds[a][i] = k.bounds.lo[a], node.bounds[a + 3][i] = k.bounds.hi[a];
+    if (!k.count) {
+      node.child[i] = int32_t(nodes_.size());
+      nodes_.push_back({});
+      continue;
+    }
+    const uint32_t first = uint32_t(packets_.size()), packets = (k.count + 3) / 4;
+    node.child[i] = ~int32_t(first * 16 + packets);
+    for (uint32_t begin = k.offset; begin < k.offset + k.count; begin += 4) {
+      Packet p;
+      for (auto& vertex : p.p)
+        for (V4& axis : vertex) axis = splat4(kNaN);
+      for (uint32_t& index : p.index) index = 0;
+      for (uint32_t lane = 0; lane < 4 && begin + lane < k.offset + k.count; ++lane) {
+        const uint32_t t = triangles[tree.order()[begin + lane]];
+        for (int v = 0; v < 3; ++v) {
+          const Vec3& q = mesh.positions[mesh.indices[3 * size_t(t) + v]];
+          for (int a = 0; a < 3; ++a) p.p[v][a][lane] = q[a];
+        }
+        p.index[lane] = t;
+      }
+      packets_.push_back(p);
+    }
+  }
+  nodes_[into] = node;
+  for (int i = 0; i < count; ++i)
+    if (!bin[kids[i]].count) collapse(tree, triangles, mesh, kids[i], uint32_t(node.child[i]));
+}
+
+std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
+  if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
+  const BoxRay box(ray);
+  const ShearedRay sheared(ray);
+  float tMax = ray.tMax;
+  std::optional<ShapeHit> best;
+  struct Entry {
+    int32_t ref;
+    float t;
+  };
+  Entry stack[kStackSize];
+  int top = 0;
+  int32_t ref = 0;
+  while (true) {
+    if (ref >= 0) {
+      const Node& n = nodes_[size_t(ref)];
+      const BoxRay::Entered entered = box.enter(n, tMax);
+      if (int mask = entered.mask) {
+        int i = __builtin_ctz(mask);
+        mask &= mask - 1;
+        if (!mask) {  // one child entered: go on without the stack
+          ref = n.child[i];
+          continue;
+        }
+        // Several: push them farthest first and go on with the nearest.
+        const int base = top;
+        stack[top++] = {n.child[i], entered.t[i]};
+        for (; mask; mask &= mask - 1) {
+          i = __builtin_ctz(mask);
+          const Entry c{n.child[i], entered.t[i]};
+          int j = top++;
+          while (j > base && stack[j - 1].t < c.t) stack[j] = stack[j - 1], --j;
+          stack[j] = c;
+        }
+        ref = stack[--top].ref;
+        continue;
+      }
+    } else {
+      const uint32_t code = uint32_t(~ref);
+      const Packet* p = &packets_[code >> 4];
+      for (uint32_t k = 0; k < (code & 15); ++k) {
+        const Lanes l = intersectPacket(p[k], sheared, tMax);
+        for (int mask = l.valid; mask; mask &= mask - 1) {
+          const int lane = __builtin_ctz(mask);
+          if (l.t[lane] < tMax) {
+            tMax = l.t[lane];
+            best = ShapeHit{l.t[lane], l.u[lane], l.v[lane], p[k].index[lane]};
+          }
+        }
+      }
+    }
+    // Pop the nearest subtree still in front of the closest hit so far.
+    do {
+      if (top == 0) return best;
+      --top;
+    } while (stack[top].t > tMax);
+    ref = stack[top].ref;
+  }
+}
+
+bool Bvh8::occluded(const Ray& ray) const {
+  if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return false;
+  const BoxRay box(ray);
+  const ShearedRay sheared(ray);
+  int32_t stack[kStackSize];
+  int top = 0;
+  int32_t ref = 0;
+  while (true) {
+    if (ref >= 0) {
+      const Node& n = nodes_[size_t(ref)];
+      if (int mask = box.enter(n, ray.tMax).mask) {
+        ref = n.child[__builtin_ctz(mask)];
+        for (mask &= mask - 1; mask; mask &= mask - 1) stack[top++] = n.child[__builtin_ctz(mask)];
+        continue;
+      }
+    } else {
+      const uint32_t code = uint32_t(~ref);
+      const Packet* p = &packets_[code >> 4];
+      for (uint32_t k = 0; k < (code & 15); ++k)
+        if (intersectPacket(p[k], sheared, ray.tMax).valid) return true;
+    }
+    if (top == 0) return false;
+    ref = stack[--top];
+  }
+}
+
+size_t Bvh8::memoryBytes() const {
+  return nodes_.size() * sizeof(Node) + packets_.size() * sizeof(Packet);
+}
+
+}  // namespace kousen
