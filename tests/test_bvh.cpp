@@ -361,6 +361,45 @@ TEST(MeshShape, RaysThroughTheSharedEdgeOfTwoTrianglesDoNotSlipBetweenThem) {
             << " rays through\n";
 }
 
+// Axis-aligned rays (direction components exactly ±0) along the faces and edges of the tree's
+// boxes: walls of quads perpendicular to x, rays along x at the walls' edge coordinates. The
+// box test must not cull a box the ray only touches; the answers are brute force's.
+TEST(MeshShape, AxisAlignedRaysAlongBoxFacesFindTheirHits) {
+  for (const float offset : {0.0f, 1e5f}) {
+    auto mesh = std::make_shared<TriangleMesh>();
+    for (int wall = 1; wall <= 40; ++wall)
+      for (int j = 0; j < 4; ++j) {
+        const float x = offset + float(wall), y = float(j % 2), z = float(j / 2) * 0.5f;
+        const auto base = uint32_t(mesh->positions.size());
+        for (const Vec2 c : {Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 0.5f}, Vec2{1, 0.5f}})
+          mesh->positions.push_back({x, y + c.x, z + c.y});
+        for (uint32_t k : {0u, 1u, 2u, 2u, 1u, 3u}) mesh->indices.push_back(base + k);
+      }
+    const MeshShape shape(mesh);
+    int hits = 0;
+    for (const float y : {0.0f, 0.5f, 1.0f, 1.5f, 2.0f})
+      for (const float z : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f})
+        for (const float sy : {0.0f, -0.0f})
+          for (const float dx : {1.0f, -1.0f}) {
+            const Ray ray{{dx > 0 ? offset : offset + 41, y, z}, {dx, sy, -sy}};
+            std::optional<ShapeHit> reference;
+            for (uint32_t t = 0; t < mesh->triangleCount(); ++t) {
+              const auto v = triangleVertices(*mesh, t);
+              auto h = intersectTriangle(ray, v[0], v[1], v[2]);
+              if (h && (!reference || h->t < reference->t)) reference = h;
+            }
+            const auto hit = shape.intersect(ray);
+            ASSERT_EQ(bool(hit), bool(reference))
+                << "offset " << offset << " y " << y << " z " << z;
+            EXPECT_EQ(shape.occluded(ray), bool(reference));
+            if (!hit) continue;
+            ++hits;
+            EXPECT_EQ(hit->t, reference->t) << "offset " << offset << " y " << y << " z " << z;
+          }
+    EXPECT_EQ(hits, 5 * 5 * 2 * 2);  // every ray is within the walls (y in [0, 2], z in [0, 1])
+  }
+}
+
 // Instances of one mesh (its BVH shared) under non-uniform scales, rotations and translations,
 // in the two-level BVH, against transformed copies of the mesh tested triangle by triangle.
 TEST(Instance, AgreesWithTransformedCopiesTriangleByTriangle) {

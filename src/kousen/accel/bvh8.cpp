@@ -42,19 +42,34 @@ inline int bits(M4 m) {
 inline V4 vabs(V4 v) { return V4(M4(v) & M4{INT_MAX, INT_MAX, INT_MAX, INT_MAX}); }
 inline V4 vmax(V4 a, V4 b) { return a > b ? a : b; }
 
-// The slab test of one ray against a node's eight boxes. The near plane of each axis is chosen
-// by the sign bit of the direction (so that −0 is handled like any negative component); the
-// exit is widened by the slab distances' rounding error so that hits on box faces are never
-// lost. A NaN slab distance (0·∞: a ray lying in a face's plane) leaves the interval as it is.
+inline V8 multiplySubtract(V8 a, V8 b, V8 c) {  // a·b − c, rounded once where FMA exists
+#ifdef __FMA__
+  return _mm256_fmsub_ps(a, b, c);
+#else
+  return a * b - c;
+#endif
+}
+
+// The slab test of one ray against a node's eight boxes, one multiply-subtract per plane: the
+// distance to plane p is p·(1/d) − o·(1/d). The near plane of each axis is chosen by the sign
+// bit of the direction. Every rounding in that (of 1/d, of o/d, of the product) is at most a few
+// ulps of (|p| + |o|)/|d|, and |p| is at most the tree's reach on that axis: the planes are
+// moved outwards by a bound on all of it, so that a box the ray touches is never culled. A zero
+// direction component is replaced by a tiny one of the same sign: its slabs then reject or
+// accept as a parallel ray's do, up to that bound.
 struct BoxRay {
-  V8 o[3], invD[3];
+  V8 invD[3], nearOffset[3], farOffset[3];
   int nearPlane[3], farPlane[3];
 
-  explicit BoxRay(const Ray& r) {
+  BoxRay(const Ray& r, const Vec3& reach) {
     for (int a = 0; a < 3; ++a) {
-      o[a] = splat8(r.o[a]);
-      invD[a] = splat8(1 / r.d[a]);
-      const bool negative = std::signbit(r.d[a]);
+      const float d = std::abs(r.d[a]) < 1e-20f ? std::copysign(1e-20f, r.d[a]) : r.d[a];
+      const float inv = 1 / d, oInv = r.o[a] * inv;
+      const float pad = gamma(8) * (reach[a] + std::abs(r.o[a])) * std::abs(inv);
+      invD[a] = splat8(inv);
+      nearOffset[a] = splat8(oInv + pad);
+      farOffset[a] = splat8(oInv - pad);
+      const bool negative = std::signbit(d);
       nearPlane[a] = a + 3 * negative;
       farPlane[a] = a + 3 * !negative;
     }
@@ -66,10 +81,9 @@ struct BoxRay {
   };
   Entered enter(const Bvh8::Node& n, float tMax) const {
     V8 enter = splat8(0), exit = splat8(tMax);
-    const V8 widen = splat8(1 + 2 * gamma(3));
     for (int a = 0; a < 3; ++a) {
-      const V8 tNear = (n.bounds[nearPlane[a]] - o[a]) * invD[a];
-      const V8 tFar = (n.bounds[farPlane[a]] - o[a]) * invD[a] * widen;
+      const V8 tNear = multiplySubtract(n.bounds[nearPlane[a]], invD[a], nearOffset[a]);
+      const V8 tFar = multiplySubtract(n.bounds[farPlane[a]], invD[a], farOffset[a]);
       enter = tNear > enter ? tNear : enter;
       exit = tFar < exit ? tFar : exit;
     }
@@ -102,7 +116,8 @@ struct Lanes {
 };
 
 // Four triangles against the ray, lane by lane; `valid` has a bit for each hit in (0, tMax).
-inline Lanes intersectPacket(const Bvh8::Packet& p, const ShearedRay& r, float tMax) {
+[[gnu::always_inline]] inline Lanes intersectPacket(const Bvh8::Packet& p, const ShearedRay& r,
+                                                    float tMax) {
   V4 x[3], y[3], dz[3];
   for (int k = 0; k < 3; ++k) {
     dz[k] = p.p[k][r.kz] - r.o[r.kz];
@@ -172,6 +187,7 @@ Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
     Bounds3 b;
     for (int k = 0; k < 3; ++k) b.extend(mesh.positions[mesh.indices[3 * t + k]]);
     boxes.push_back(b);
+    reach_ = max(reach_, max(abs(b.lo), abs(b.hi)));
   }
   const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4});
   nodes_.reserve(tree.nodes().size() / 7 + 1);
@@ -246,7 +262,7 @@ void Bvh8::collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
 
 std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
-  const BoxRay box(ray);
+  const BoxRay box(ray, reach_);
   const ShearedRay sheared(ray);
   float tMax = ray.tMax;
   std::optional<ShapeHit> best;
@@ -257,9 +273,11 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   Entry stack[kStackSize];
   int top = 0;
   int32_t ref = 0;
+  const Node* nodes = nodes_.data();
+  const Packet* packets = packets_.data();
   while (true) {
     if (ref >= 0) {
-      const Node& n = nodes_[size_t(ref)];
+      const Node& n = nodes[ref];
       const BoxRay::Entered entered = box.enter(n, tMax);
       if (int mask = entered.mask) {
         int i = __builtin_ctz(mask);
@@ -283,7 +301,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
       }
     } else {
       const uint32_t code = uint32_t(~ref);
-      const Packet* p = &packets_[code >> 4];
+      const Packet* p = packets + (code >> 4);
       for (uint32_t k = 0; k < (code & 15); ++k) {
         const Lanes l = intersectPacket(p[k], sheared, tMax);
         for (int mask = l.valid; mask; mask &= mask - 1) {
@@ -306,14 +324,16 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
 
 bool Bvh8::occluded(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return false;
-  const BoxRay box(ray);
+  const BoxRay box(ray, reach_);
   const ShearedRay sheared(ray);
   int32_t stack[kStackSize];
   int top = 0;
   int32_t ref = 0;
+  const Node* nodes = nodes_.data();
+  const Packet* packets = packets_.data();
   while (true) {
     if (ref >= 0) {
-      const Node& n = nodes_[size_t(ref)];
+      const Node& n = nodes[ref];
       if (int mask = box.enter(n, ray.tMax).mask) {
         ref = n.child[__builtin_ctz(mask)];
         for (mask &= mask - 1; mask; mask &= mask - 1) stack[top++] = n.child[__builtin_ctz(mask)];
@@ -321,7 +341,7 @@ bool Bvh8::occluded(const Ray& ray) const {
       }
     } else {
       const uint32_t code = uint32_t(~ref);
-      const Packet* p = &packets_[code >> 4];
+      const Packet* p = packets + (code >> 4);
       for (uint32_t k = 0; k < (code & 15); ++k)
         if (intersectPacket(p[k], sheared, ray.tMax).valid) return true;
     }

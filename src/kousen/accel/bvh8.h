@@ -51,6 +51,8 @@ class Bvh8 {
 
   std::vector<Node> nodes_;
   std::vector<Packet> packets_;
+  Vec3 reach_{
+      0.0f};  // the largest |coordinate| of any vertex, per axis (bounds the box tests' rounding)
 };
 
 }  // namespace kousen
