@@ -1,5 +1,6 @@
 #include "kousen/accel/bvh8.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <limits>
@@ -61,15 +62,14 @@ struct BoxRay {
   V8 invD[3], nearOffset[3], farOffset[3];
   int nearPlane[3], farPlane[3];
 
-  BoxRay(const Ray& r, const Vec3& reach) {
+  BoxRay(const Ray& r, const V4& inv, const Vec3& reach) {
     for (int a = 0; a < 3; ++a) {
-      const float d = std::abs(r.d[a]) < 1e-20f ? std::copysign(1e-20f, r.d[a]) : r.d[a];
-      const float inv = 1 / d, oInv = r.o[a] * inv;
-      const float pad = gamma(8) * (reach[a] + std::abs(r.o[a])) * std::abs(inv);
-      invD[a] = splat8(inv);
+      const float oInv = r.o[a] * inv[a];
+      const float pad = gamma(8) * (reach[a] + std::abs(r.o[a])) * std::abs(inv[a]);
+      invD[a] = splat8(inv[a]);
       nearOffset[a] = splat8(oInv + pad);
       farOffset[a] = splat8(oInv - pad);
-      const bool negative = std::signbit(d);
+      const bool negative = std::signbit(inv[a]);
       nearPlane[a] = a + 3 * negative;
       farPlane[a] = a + 3 * !negative;
     }
@@ -95,20 +95,31 @@ struct BoxRay {
 // largest component, and the shear takes the direction to (0, 0, 1).
 struct ShearedRay {
   int kx, ky, kz;
-  V4 o[3], sx, sy, sz;
+  V4 ox, oy, oz, sx, sy, sz;  // the origin's coordinates on axes kx, ky, kz; the shear
 
-  explicit ShearedRay(const Ray& r) {
+  ShearedRay(const Ray& r, const V4& inv) {
+    // In arithmetic rather than branches: those would be as unpredictable as the directions.
     const Vec3 a = abs(r.d);
-    kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
-    kx = (kz + 1) % 3;
-    ky = (kx + 1) % 3;
-    const float inv = 1 / r.d[kz];
-    sx = splat4(r.d[kx] * inv);
-    sy = splat4(r.d[ky] * inv);
-    sz = splat4(inv);
-    for (int k = 0; k < 3; ++k) o[k] = splat4(r.o[k]);
+    const int yOverX = a.y > a.x, zLargest = a.z > std::max(a.x, a.y);
+    kz = yOverX + zLargest * (2 - yOverX);
+    kx = kz + 1 - 3 * (kz == 2);
+    ky = kx + 1 - 3 * (kx == 2);
+    sx = splat4(r.d[kx] * inv[kz]);
+    sy = splat4(r.d[ky] * inv[kz]);
+    sz = splat4(inv[kz]);
+    ox = splat4(r.o[kx]);
+    oy = splat4(r.o[ky]);
+    oz = splat4(r.o[kz]);
   }
 };
+
+// 1/d for the three axes in one division. A component below 1e-20 in magnitude (zero above
+// all) is replaced by ±1e-20 first, of the same sign (see BoxRay).
+inline V4 reciprocals(const Vec3& d) {
+  const V4 v{d.x, d.y, d.z, 1}, tiny = splat4(1e-20f);
+  const V4 clamped = V4(M4(tiny) | (M4(v) & M4{INT_MIN, INT_MIN, INT_MIN, INT_MIN}));
+  return splat4(1) / (vabs(v) < tiny ? clamped : v);
+}
 
 struct Lanes {
   V4 t, u, v;
@@ -120,9 +131,9 @@ struct Lanes {
                                                     float tMax) {
   V4 x[3], y[3], dz[3];
   for (int k = 0; k < 3; ++k) {
-    dz[k] = p.p[k][r.kz] - r.o[r.kz];
-    x[k] = (p.p[k][r.kx] - r.o[r.kx]) - r.sx * dz[k];
-    y[k] = (p.p[k][r.ky] - r.o[r.ky]) - r.sy * dz[k];
+    dz[k] = p.p[k][r.kz] - r.oz;
+    x[k] = (p.p[k][r.kx] - r.ox) - r.sx * dz[k];
+    y[k] = (p.p[k][r.ky] - r.oy) - r.sy * dz[k];
   }
   // Edge functions: e[k] is the (scaled) barycentric coordinate of vertex k. A shared edge gives
   // exactly opposite values in its two triangles, and a non-zero value has the exact sign.
@@ -262,8 +273,9 @@ void Bvh8::collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
 
 std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
-  const BoxRay box(ray, reach_);
-  const ShearedRay sheared(ray);
+  const V4 inv = reciprocals(ray.d);
+  const BoxRay box(ray, inv, reach_);
+  const ShearedRay sheared(ray, inv);
   float tMax = ray.tMax;
   std::optional<ShapeHit> best;
   struct Entry {
@@ -286,7 +298,15 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
           ref = n.child[i];
           continue;
         }
-        // Several: push them farthest first and go on with the nearest.
+        const int second = __builtin_ctz(mask);
+        if (!(mask & (mask - 1))) {  // two: the farther onto the stack, without branches
+          const bool swap = entered.t[second] < entered.t[i];
+          const int nearSlot = swap ? second : i, farSlot = swap ? i : second;
+          stack[top++] = {n.child[farSlot], entered.t[farSlot]};
+          ref = n.child[nearSlot];
+          continue;
+        }
+        // More: push them farthest first and go on with the nearest.
         const int base = top;
         stack[top++] = {n.child[i], entered.t[i]};
         for (; mask; mask &= mask - 1) {
@@ -324,8 +344,9 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
 
 bool Bvh8::occluded(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return false;
-  const BoxRay box(ray, reach_);
-  const ShearedRay sheared(ray);
+  const V4 inv = reciprocals(ray.d);
+  const BoxRay box(ray, inv, reach_);
+  const ShearedRay sheared(ray, inv);
   int32_t stack[kStackSize];
   int top = 0;
   int32_t ref = 0;
