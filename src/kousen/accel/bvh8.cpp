@@ -95,7 +95,8 @@ struct BoxRay {
 // largest component, and the shear takes the direction to (0, 0, 1).
 struct ShearedRay {
   int kx, ky, kz;
-  V4 ox, oy, oz, sx, sy, sz;  // the origin's coordinates on axes kx, ky, kz; the shear
+  V4 ox, oy, oz, dx, dy, dz;  // the origin's and direction's coordinates on axes kx, ky, kz
+  V4 sx, sy, sz;              // the shear
 
   ShearedRay(const Ray& r, const V4& inv) {
     // In arithmetic rather than branches: those would be as unpredictable as the directions.
@@ -110,6 +111,9 @@ struct ShearedRay {
     ox = splat4(r.o[kx]);
     oy = splat4(r.o[ky]);
     oz = splat4(r.o[kz]);
+    dx = splat4(r.d[kx]);
+    dy = splat4(r.d[ky]);
+    dz = splat4(r.d[kz]);
   }
 };
 
@@ -179,7 +183,22 @@ struct Lanes {
   const V4 deltaT =
       splat4(3) * (splat4(gamma(3)) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * vabs(invDet);
   valid &= bits(t > deltaT);
-  return {t, e[1] * invDet, e[2] * invDet, valid};
+  if (!valid) return {V4{}, V4{}, V4{}, 0};
+  // The hit's t again, as (p0 − o)·N / (d·N) with N = (p1 − p0) × (p2 − p0). The sum of edge
+  // functions times sheared depths above rounds relative to the vertices' depths, which can be
+  // a thousand times t for a ray starting near a large triangle; this rounds relative to the
+  // distance to the plane (and is nearly exact for an axis-aligned one).
+  const V4 e1[3] = {p.p[1][r.kx] - p.p[0][r.kx], p.p[1][r.ky] - p.p[0][r.ky],
+                    p.p[1][r.kz] - p.p[0][r.kz]};
+  const V4 e2[3] = {p.p[2][r.kx] - p.p[0][r.kx], p.p[2][r.ky] - p.p[0][r.ky],
+                    p.p[2][r.kz] - p.p[0][r.kz]};
+  const V4 n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                   e1[0] * e2[1] - e1[1] * e2[0]};
+  const V4 c[3] = {p.p[0][r.kx] - r.ox, p.p[0][r.ky] - r.oy, dz[0]};
+  const V4 tPlane =
+      (n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) / (n[0] * r.dx + n[1] * r.dy + n[2] * r.dz);
+  valid &= bits((tPlane > 0) & (tPlane < splat4(tMax)));
+  return {tPlane, e[1] * invDet, e[2] * invDet, valid};
 }
 
 // Seven entries a level at most, in a tree at most 100 levels deep (bvh_tree.cpp bounds the
@@ -277,7 +296,10 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   const BoxRay box(ray, inv, reach_);
   const ShearedRay sheared(ray, inv);
   float tMax = ray.tMax;
-  std::optional<ShapeHit> best;
+  // The closest hit so far, in scalars (an optional rebuilt at every hit costs store-forwarding
+  // stalls on return): a hit was found when tMax has come down.
+  float bestU = 0, bestV = 0;
+  uint32_t bestIndex = 0;
   struct Entry {
     int32_t ref;
     float t;
@@ -328,14 +350,17 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
           const int lane = __builtin_ctz(mask);
           if (l.t[lane] < tMax) {
             tMax = l.t[lane];
-            best = ShapeHit{l.t[lane], l.u[lane], l.v[lane], p[k].index[lane]};
+            bestU = l.u[lane], bestV = l.v[lane], bestIndex = p[k].index[lane];
           }
         }
       }
     }
     // Pop the nearest subtree still in front of the closest hit so far.
     do {
-      if (top == 0) return best;
+      if (top == 0) {
+        if (!(tMax < ray.tMax)) return std::nullopt;
+        return ShapeHit{tMax, bestU, bestV, bestIndex};
+      }
       --top;
     } while (stack[top].t > tMax);
     ref = stack[top].ref;
