@@ -220,8 +220,13 @@ Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
     reach_ = max(reach_, max(abs(b.lo), abs(b.hi)));
   }
   const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4});
-  nodes_.reserve(tree.nodes().size() / 7 + 1);
-  packets_.reserve(triangles.size() / 3 + 1);
+  // Reserved once (growing would copy): a packet per started four items of each leaf, and at
+  // most one eight-wide node per binary inner node (the pages of the unused rest are never
+  // touched).
+  size_t packets = 0;
+  for (const BvhTree::Node& n : tree.nodes()) packets += (n.count + 3) / 4;
+  packets_.reserve(packets);
+  nodes_.reserve(tree.stats().leaves);
   nodes_.push_back({});
   collapse(tree, triangles, mesh, 0, 0);
 }

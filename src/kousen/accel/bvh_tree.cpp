@@ -78,32 +78,35 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
   int bestAxis = -1, bestSplit = 0;
   float bestCost = kInfinity;
   const Vec3 extent = centroids.hi - centroids.lo;
-  auto binOf = [&](const Item& it, int axis) {
-    return std::min(kBins - 1,
-                    int((it.centroid[axis] - centroids.lo[axis]) * (kBins / extent[axis])));
-  };
+  // One pass over the items bins them on all three axes (the items are the memory traffic).
+  std::array<std::array<Bounds3, kBins>, 3> binBounds;
+  std::array<std::array<size_t, kBins>, 3> binCount{};
+  Vec3 scale;
+  for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? kBins / extent[axis] : 0;
+  for (size_t i = begin; i < end; ++i) {
+    const Item& it = items[i];
+    for (int axis = 0; axis < 3; ++axis) {
+      const int b =
+          std::min(kBins - 1, int((it.centroid[axis] - centroids.lo[axis]) * scale[axis]));
+      binBounds[axis][b] = merge(binBounds[axis][b], it.bounds);
+      ++binCount[axis][b];
+    }
+  }
   for (int axis = 0; axis < 3; ++axis) {
     if (!(extent[axis] > 0)) continue;
-    std::array<Bounds3, kBins> binBounds;
-    std::array<size_t, kBins> binCount{};
-    for (size_t i = begin; i < end; ++i) {
-      const int b = binOf(items[i], axis);
-      binBounds[b] = merge(binBounds[b], items[i].bounds);
-      ++binCount[b];
-    }
     std::array<float, kBins - 1> leftCost;
     Bounds3 acc;
     size_t count = 0;
     for (int b = 0; b < kBins - 1; ++b) {
-      acc = merge(acc, binBounds[b]);
-      count += binCount[b];
+      acc = merge(acc, binBounds[axis][b]);
+      count += binCount[axis][b];
       leftCost[b] = area(acc) * tests(count);
     }
     acc = {};
     count = 0;
     for (int b = kBins - 1; b > 0; --b) {
-      acc = merge(acc, binBounds[b]);
-      count += binCount[b];
+      acc = merge(acc, binBounds[axis][b]);
+      count += binCount[axis][b];
       const float cost = leftCost[b - 1] + area(acc) * tests(count);
       if (cost < bestCost) bestCost = cost, bestAxis = axis, bestSplit = b;
     }
@@ -120,8 +123,10 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
   } else {
     const float splitCost = kTraversalCost + bestCost / std::max(area(bounds), 1e-30f);
     if (n <= options_.maxLeaf && tests(n) <= splitCost) return makeLeaf();
-    auto it = std::partition(items.begin() + begin, items.begin() + end,
-                             [&](const Item& item) { return binOf(item, bestAxis) < bestSplit; });
+    auto it = std::partition(items.begin() + begin, items.begin() + end, [&](const Item& item) {
+      return std::min(kBins - 1, int((item.centroid[bestAxis] - centroids.lo[bestAxis]) *
+                                     scale[bestAxis])) < bestSplit;
+    });
     mid = size_t(it - items.begin());
   }
   if (n < kParallelItems) {
