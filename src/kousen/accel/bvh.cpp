@@ -20,6 +20,13 @@ BvhAggregate::BvhAggregate(std::vector<Primitive> primitives) {
 }
 
 std::optional<Hit> BvhAggregate::intersect(const Ray& ray) const {
+  // A scene that is one mesh (a Cornell box, a model) goes straight to the mesh's own tree,
+  // whose root box is the one the top level would test.
+  if (bounded_.size() == 1 && unbounded_.empty()) {
+    if (!isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
+    if (auto h = bounded_[0].shape->intersect(ray)) return Hit{*h, &bounded_[0]};
+    return std::nullopt;
+  }
   Ray r = ray;
   Hit best;
   auto test = [&](const Primitive& prim) {
@@ -35,6 +42,8 @@ std::optional<Hit> BvhAggregate::intersect(const Ray& ray) const {
 }
 
 bool BvhAggregate::occluded(const Ray& ray) const {
+  if (bounded_.size() == 1 && unbounded_.empty())
+    return isFinite(ray.o) && isFinite(ray.d) && bounded_[0].shape->occluded(ray);
   for (const Primitive& prim : unbounded_)
     if (prim.shape->occluded(ray)) return true;
   bool hit = false;
