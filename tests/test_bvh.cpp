@@ -100,6 +100,22 @@ void expectAgreement(const std::vector<Primitive>& prims, uint32_t seed, int ray
   EXPECT_GT(hits, rays / 20);
 }
 
+// The BVH arrays' allocator: SIMD nodes keep their 32-byte alignment in small arrays and large
+// ones (2 MiB blocks), and growing keeps the contents.
+TEST(HugePageAllocator, KeepsAlignmentAndContents) {
+  struct alignas(32) Wide {
+    float lanes[8];
+  };
+  for (size_t n : {size_t(1), size_t(3), size_t(100), size_t(70000), size_t(200000)}) {
+    BvhTree::Array<Wide> a(n);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(a.data()) % 32, 0u) << n;
+    a.back().lanes[7] = float(n);
+    a.push_back({});  // reallocates: the last old element moves with its value
+    EXPECT_EQ(a[n - 1].lanes[7], float(n));
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(a.data()) % 32, 0u) << n;
+  }
+}
+
 TEST(Bvh, InvariantsHoldOnARandomSoup) {
   const Soup soup(300, 3000, true, 1);
   const BvhAggregate bvh(soup.prims);

@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "kousen/util/parallel.h"
+
 #ifdef __SSE__
 #include <immintrin.h>
 #endif
@@ -211,14 +213,13 @@ Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
   if (triangles.empty()) return;
   if (triangles.size() >= (size_t(1) << 27))
     throw std::length_error("a mesh of 2^27 triangles or more is too large for one BVH");
-  std::vector<Bounds3> boxes;
-  boxes.reserve(triangles.size());
-  for (uint32_t t : triangles) {
-    Bounds3 b;
-    for (int k = 0; k < 3; ++k) b.extend(mesh.positions[mesh.indices[3 * t + k]]);
-    boxes.push_back(b);
-    reach_ = max(reach_, max(abs(b.lo), abs(b.hi)));
-  }
+  BvhTree::Array<Bounds3> boxes(triangles.size());
+  parallelFor(triangles.size(), 16384, 0, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k)
+        boxes[i].extend(mesh.positions[mesh.indices[3 * triangles[i] + k]]);
+  });
+  for (const Bounds3& b : boxes) reach_ = max(reach_, max(abs(b.lo), abs(b.hi)));
   const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4});
   // Reserved once (growing would copy): a packet per started four items of each leaf, and at
   // most one eight-wide node per binary inner node (the pages of the unused rest are never

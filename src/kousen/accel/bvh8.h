@@ -49,8 +49,8 @@ class Bvh8 {
   void collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
                 const TriangleMesh& mesh, uint32_t binaryNode, uint32_t into);
 
-  std::vector<Node> nodes_;
-  std::vector<Packet> packets_;
+  BvhTree::Array<Node> nodes_;
+  BvhTree::Array<Packet> packets_;
   Vec3 reach_{
       0.0f};  // the largest |coordinate| of any vertex, per axis (bounds the box tests' rounding)
 };

@@ -34,12 +34,13 @@ struct BvhTree::Item {
   uint32_t index;
 };
 
-BvhTree::BvhTree(const std::vector<Bounds3>& boxes, const Options& options) : options_(options) {
+BvhTree::BvhTree(std::span<const Bounds3> boxes, const Options& options) : options_(options) {
   if (boxes.empty()) return;
-  std::vector<Item> items;
-  items.reserve(boxes.size());
-  for (uint32_t i = 0; i < boxes.size(); ++i)
-    items.push_back({boxes[i], (boxes[i].lo + boxes[i].hi) * 0.5f, i});
+  Array<Item> items(boxes.size());
+  parallelFor(boxes.size(), 16384, 0, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      items[i] = {boxes[i], (boxes[i].lo + boxes[i].hi) * 0.5f, uint32_t(i)};
+  });
   nodes_.reserve(2 * items.size());
   build(items, 0, items.size(), 1, nodes_, stats_);
   order_.reserve(items.size());
@@ -53,9 +54,9 @@ BvhTree::BvhTree(const std::vector<Bounds3>& boxes, const Options& options) : op
 }
 
 // Appends the subtree over items[begin, end) to `out`, whose indices are relative to its own
-// start (a concurrently built subtree has a vector of its own, spliced in after).
-uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size_t depth,
-                        std::vector<Node>& out, Stats& stats) const {
+// start (a concurrently built second subtree has an array of its own, spliced in after).
+uint32_t BvhTree::build(Array<Item>& items, size_t begin, size_t end, size_t depth,
+                        Array<Node>& out, Stats& stats) const {
   stats.depth = std::max(stats.depth, depth);
   const uint32_t nodeIndex = uint32_t(out.size());
   out.push_back({});
@@ -135,23 +136,20 @@ uint32_t BvhTree::build(std::vector<Item>& items, size_t begin, size_t end, size
     out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
     return nodeIndex;
   }
-  // The two halves partition disjoint ranges of `items`: build them side by side, then splice.
-  std::vector<Node> left, right;
+  // The two halves partition disjoint ranges of `items`: build them side by side, the first
+  // straight into `out` (nothing else touches it meanwhile), the second into a vector of its
+  // own, spliced in after (so each node is copied once per parallel level where it is second,
+  // not at every level).
+  Array<Node> right;
   Stats leftStats, rightStats;
-  left.reserve(2 * (mid - begin));
   right.reserve(2 * (end - mid));
-  parallelInvoke([&] { build(items, begin, mid, depth + 1, left, leftStats); },
+  parallelInvoke([&] { build(items, begin, mid, depth + 1, out, leftStats); },
                  [&] { build(items, mid, end, depth + 1, right, rightStats); });
-  auto splice = [&](const std::vector<Node>& part) {
-    const uint32_t base = uint32_t(out.size());
-    for (Node node : part) {
-      if (!node.count) node.offset += base;  // an interior node's second child moves too
-      out.push_back(node);
-    }
-  };
-  splice(left);
   const uint32_t second = uint32_t(out.size());
-  splice(right);
+  for (Node node : right) {
+    if (!node.count) node.offset += second;  // an interior node's second child moves too
+    out.push_back(node);
+  }
   out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
   for (const Stats& s : {leftStats, rightStats}) {
     stats.leaves += s.leaves;

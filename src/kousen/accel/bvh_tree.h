@@ -4,10 +4,12 @@
 // binned surface area heuristic; traversed front to back.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "kousen/geometry/bounds.h"
 #include "kousen/math/float_bits.h"
+#include "kousen/util/huge_pages.h"
 
 namespace kousen {
 
@@ -33,12 +35,15 @@ class BvhTree {
   };
 
   BvhTree() = default;
-  explicit BvhTree(const std::vector<Bounds3>& boxes) : BvhTree(boxes, Options{}) {}
-  BvhTree(const std::vector<Bounds3>& boxes, const Options& options);
+  explicit BvhTree(std::span<const Bounds3> boxes) : BvhTree(boxes, Options{}) {}
+  BvhTree(std::span<const Bounds3> boxes, const Options& options);
 
-  const std::vector<Node>& nodes() const { return nodes_; }
+  template <class T>
+  using Array = std::vector<T, HugePageAllocator<T>>;
+
+  const Array<Node>& nodes() const { return nodes_; }
   // Leaves refer to slots of this array, which holds indices into the boxes given to the build.
-  const std::vector<uint32_t>& order() const { return order_; }
+  const Array<uint32_t>& order() const { return order_; }
   const Stats& stats() const { return stats_; }
 
   // Calls visit(slot) for every item in every leaf whose box the ray enters before tMax, nearer
@@ -52,11 +57,11 @@ class BvhTree {
 
  private:
   struct Item;
-  uint32_t build(std::vector<Item>& items, size_t begin, size_t end, size_t depth,
-                 std::vector<Node>& out, Stats& stats) const;
+  uint32_t build(Array<Item>& items, size_t begin, size_t end, size_t depth, Array<Node>& out,
+                 Stats& stats) const;
 
-  std::vector<Node> nodes_;
-  std::vector<uint32_t> order_;
+  Array<Node> nodes_;
+  Array<uint32_t> order_;
   Stats stats_;
   Options options_;
 };

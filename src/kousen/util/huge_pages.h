@@ -1,0 +1,54 @@
+#pragma once
+// An allocator for the large arrays of a BVH build. Every first touch of a 4 KiB page is a page
+// fault, and on virtual machines a fault costs microseconds: building over a million triangles
+// touched about 150 MB and spent most of its time faulting. Blocks of 2 MiB and more are
+// aligned to 2 MiB and marked for transparent huge pages (madvise), so a fault maps 2 MiB at a
+// time where the kernel allows it (Linux's "madvise" and "always" THP modes); elsewhere it is
+// plain memory.
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace kousen {
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  static constexpr size_t kHugePage = size_t(2) << 20;
+
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}
+
+  T* allocate(size_t n) {
+    if (n > size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
+    const size_t bytes = n * sizeof(T);
+    if (bytes < kHugePage) {  // over-aligned types (SIMD nodes) keep their alignment
+      constexpr size_t align =
+          alignof(T) > alignof(std::max_align_t) ? alignof(T) : alignof(std::max_align_t);
+      if (void* p = std::aligned_alloc(align, (bytes + align) / align * align))
+        return static_cast<T*>(p);
+      throw std::bad_alloc();
+    }
+    const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* p = std::aligned_alloc(kHugePage, rounded);
+    if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: a refusal leaves ordinary pages
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t) { std::free(p); }
+
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
+};
+
+}  // namespace kousen
