@@ -12,6 +12,12 @@
 #include <immintrin.h>
 #endif
 
+// Without AVX, GCC warns that passing 32-byte vectors by value would change the ABI; these
+// helpers are internal to this file, so there is no ABI to keep.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace kousen {
 
 namespace {
