@@ -2,7 +2,8 @@
 # Kousen's tracer against Embree 3 on the same meshes and the same rays, in one run: for each
 # mesh and ray kind (primary, diffuse, random, shadow), at 1 and 2 threads, the median of REPS
 # traces of COUNT rays by each, their ratio, build times, BVH bytes and the ray-by-ray
-# agreement (../shared/formats/rays.md). Writes a markdown table to stdout.
+# agreement (../shared/formats/rays.md). Writes a markdown table to stdout and the plot of
+# Mrays/s against triangle count to PLOT (default docs/images/mrays-vs-triangles.svg).
 #   MESHES="a.obj b.ply" COUNT=1000000 REPS=5 ./bench/embree_compare.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,3 +41,4 @@ for mesh in $MESHES; do
   done
 done
 python3 bench/summarize_trace.py --table "$work/rows.jsonl"
+python3 bench/plot_trace.py "$work/rows.jsonl" "${PLOT:-docs/images/mrays-vs-triangles.svg}"
