@@ -30,7 +30,7 @@ using M4 = Bvh8::M4;
 inline V8 splat8(float v) { return V8{v, v, v, v, v, v, v, v}; }
 inline V4 splat4(float v) { return V4{v, v, v, v}; }
 
-inline int bits(M8 m) {
+inline int bits(const M8& m) {
 #ifdef __AVX__
   return _mm256_movemask_ps(__m256(m));
 #else
@@ -51,7 +51,8 @@ inline int bits(M4 m) {
 inline V4 vabs(V4 v) { return V4(M4(v) & M4{INT_MAX, INT_MAX, INT_MAX, INT_MAX}); }
 inline V4 vmax(V4 a, V4 b) { return a > b ? a : b; }
 
-inline V8 multiplySubtract(V8 a, V8 b, V8 c) {  // a·b − c, rounded once where FMA exists
+inline V8 multiplySubtract(const V8& a, const V8& b,
+                           const V8& c) {  // a·b − c, rounded once where FMA exists
 #ifdef __FMA__
   return _mm256_fmsub_ps(a, b, c);
 #else
