@@ -12,8 +12,8 @@
 #include <immintrin.h>
 #endif
 
-// Without AVX, GCC warns that passing 32-byte vectors by value would change the ABI; these
-// helpers are internal to this file, so there is no ABI to keep.
+// Without AVX, GCC warns that returning 32-byte vectors by value changes the ABI; these helpers
+// are internal to this file, so there is no ABI to keep.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
@@ -51,8 +51,8 @@ inline int bits(M4 m) {
 inline V4 vabs(V4 v) { return V4(M4(v) & M4{INT_MAX, INT_MAX, INT_MAX, INT_MAX}); }
 inline V4 vmax(V4 a, V4 b) { return a > b ? a : b; }
 
-inline V8 multiplySubtract(const V8& a, const V8& b,
-                           const V8& c) {  // a·b − c, rounded once where FMA exists
+// a·b − c, rounded once where FMA exists.
+inline V8 multiplySubtract(const V8& a, const V8& b, const V8& c) {
 #ifdef __FMA__
   return _mm256_fmsub_ps(a, b, c);
 #else
