@@ -12,8 +12,8 @@
 #include <immintrin.h>
 #endif
 
-// Without AVX, GCC and Clang warn that returning 32-byte vectors by value changes the ABI; these helpers
-// are internal to this file, so there is no ABI to keep.
+// Without AVX, GCC and Clang warn that returning 32-byte vectors by value changes the ABI; these
+// helpers are internal to this file, so there is no ABI to keep.
 #if defined(__GNUC__)  // GCC and Clang
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
