@@ -54,6 +54,23 @@ TEST(Sampler, EveryPairIsAnOwenScrambledNetOverPowerOfTwoPrefixes) {
     }
 }
 
+TEST(Sampler, TwoOneDimensionalDrawsShareANet) {
+  // get1D, get2D, get1D: the two 1D values are one pair, stratified jointly; the 2D value
+  // between them is a pair of its own.
+  for (uint64_t seed : {3ull, 77ull}) {
+    std::vector<Vec2> shared, between;
+    for (uint32_t i = 0; i < 256; ++i) {
+      Sampler s(seed, i);
+      const float a = s.get1D();
+      between.push_back(s.get2D());
+      shared.push_back({a, s.get1D()});
+    }
+    expectNet(shared, 8);
+    expectNet(between, 8);
+    EXPECT_EQ(between, pairOf(seed, 1, 256));
+  }
+}
+
 TEST(Sampler, OwenScrambleKeepsPrefixesAndPermutes) {
   // Bit k of the result depends only on bits above k: values agreeing in their top j bits
   // still agree in their top j bits after scrambling.

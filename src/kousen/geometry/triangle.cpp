@@ -64,8 +64,10 @@ Bounds3 Triangle::bounds() const {
 
 AreaSample sampleTriangle(const TriangleMesh& mesh, uint32_t index, const Vec2& u) {
   const uint32_t* idx = &mesh.indices[3 * index];
-  const Vec3 &p0 = mesh.positions[idx[0]], &p1 = mesh.positions[idx[1]],
-             &p2 = mesh.positions[idx[2]];
+  return sampleTriangle(mesh.positions[idx[0]], mesh.positions[idx[1]], mesh.positions[idx[2]], u);
+}
+
+AreaSample sampleTriangle(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec2& u) {
   const float s = std::sqrt(u.x);
   const float b1 = s * (1 - u.y), b2 = s * u.y;  // uniform over the triangle
   const Vec3 c = cross(p1 - p0, p2 - p0);

@@ -64,7 +64,9 @@ inline std::array<Vec3, 3> triangleVertices(const TriangleMesh& mesh, uint32_t i
   return {mesh.positions[idx[0]], mesh.positions[idx[1]], mesh.positions[idx[2]]};
 }
 
-// A point of triangle `index` uniformly by area (the square-root warp of u), normal V1 × V2.
+// A point of the triangle uniformly by area (the square-root warp of u), normal V1 × V2.
+AreaSample sampleTriangle(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec2& u);
+// The same for triangle `index` of a mesh.
 AreaSample sampleTriangle(const TriangleMesh& mesh, uint32_t index, const Vec2& u);
 
 // One triangle of a mesh as a shape of its own (the brute-force reference; meshes are rendered

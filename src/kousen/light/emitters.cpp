@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kousen/geometry/triangle.h"
 #include "kousen/light/spherical_triangle.h"
 
 namespace kousen {
@@ -17,7 +18,11 @@ Emitters::Emitters(const Aggregate& aggregate) {
       const float area = p->shape->sampleArea(k, {0.5f, 0.5f}).area;
       if (!(area > 0) || !std::isfinite(area)) continue;  // a degenerate triangle emits nothing
       index_[p][k] = uint32_t(emitters_.size());
-      emitters_.push_back({p, k, m, area, p->shape->triangle(k)});
+      Emitter& em = emitters_.emplace_back(Emitter{p, k, m, area, p->shape->triangle(k), {}, 0});
+      if (const auto& v = em.triangle) {
+        em.normal = normalize(cross((*v)[1] - (*v)[0], (*v)[2] - (*v)[0]));
+        em.planeOffset = dot(em.normal, (*v)[0]);
+      }
       total += double(luminance(m->emission)) * area;
       cdf_.push_back(float(total));
     }
@@ -36,9 +41,7 @@ double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
   if (!em.triangle) return 0;
   // Every point of the triangle is at least its plane's distance h away, so Ω ≤ area / h²:
   // most receivers are decided without the spherical computation.
-  const auto& v = *em.triangle;
-  const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
-  const float h = std::abs(dot(v[0] - from, n)) / length(n);
+  const float h = std::abs(em.planeOffset - dot(em.normal, from));
   if (double(em.area) < kMin * double(h) * double(h)) return 0;
   std::array<Vec3, 3> w;
   for (int k = 0; k < 3; ++k) {
@@ -72,14 +75,15 @@ std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, const Vec2& u
   if (const double omega = sampledSolidAngle(em, from, &corners); omega > 0) {
     const auto w = sampleSphericalTriangle(corners[0], corners[1], corners[2], omega, uArea);
     if (!w) return std::nullopt;
-    const auto& [v0, v1, v2] = *em.triangle;
-    const Vec3 n = normalize(cross(v1 - v0, v2 - v0));
-    const float t = dot(v0 - from, n) / dot(*w, n);
+    const Vec3& n = em.normal;
+    const float t = (em.planeOffset - dot(n, from)) / dot(*w, n);
     const Rgb radiance = em.material->emitted(n, -*w);
     if (!(t > 0) || !std::isfinite(t) || maxComponent(radiance) <= 0) return std::nullopt;
     return Sample{from + *w * t, *w, t * t, radiance, float(choice(e) / omega)};
   }
-  const AreaSample a = em.primitive->shape->sampleArea(em.part, uArea);
+  const AreaSample a =
+      em.triangle ? sampleTriangle((*em.triangle)[0], (*em.triangle)[1], (*em.triangle)[2], uArea)
+                  : em.primitive->shape->sampleArea(em.part, uArea);
   Vec3 wi = a.p - from;
   const float dist2 = dot(wi, wi);
   if (!(dist2 > 0)) return std::nullopt;

@@ -90,7 +90,8 @@ float EnvironmentMap::pdf(const Vec3& direction) const {
   int x, y;
   texel(direction, &x, &y);
   const Vec3 n = normalize(direction);
-  const float sinTheta = std::sqrt(std::max(0.0f, 1 - n.y * n.y));
+  // From x and z rather than as √(1 − y²), which cancels near the poles.
+  const float sinTheta = std::sqrt(n.x * n.x + n.z * n.z);
   const float p = texelPdf_[size_t(y) * image_.width + x];
   return sinTheta > 0 ? p * float(image_.width) * float(image_.height) / (2 * kPi * kPi * sinTheta)
                       : 0;

@@ -40,6 +40,7 @@ Bsdf::Bsdf(const Material& m, const Vec2& uv, const Vec3& wo, bool entering)
   weight_[kCoat] = m.coated() ? fc : 0;
   total_ = 0;
   for (float w : weight_) total_ += w;
+  lambertian_ = total_ > 0 && total_ == weight_[kDiffuse] && !m.coated();
 }
 
 Rgb Bsdf::reflectance(float cosI) const { return m_.reflectAt(cosI); }
@@ -69,6 +70,7 @@ Rgb Bsdf::f(const Vec3& wi) const {
   const Vec3& wo = wo_;
   Rgb sum{0.0f};
   if (wo.z <= 0 || wi.z == 0) return sum;
+  if (lambertian_) return wi.z > 0 ? kd_ * kInvPi : sum;
   if (wi.z > 0) {
     if (weight_[kDiffuse] > 0)
       sum += kd_ * (kInvPi * (1 - m_.coatFresnel(wo.z)) * (1 - m_.coatFresnel(wi.z)));
@@ -97,6 +99,7 @@ Rgb Bsdf::f(const Vec3& wi) const {
 float Bsdf::pdf(const Vec3& wi) const {
   const Vec3& wo = wo_;
   if (empty() || wo.z <= 0 || wi.z == 0) return 0;
+  if (lambertian_) return wi.z > 0 ? wi.z * kInvPi : 0;
   float p = 0;
   if (wi.z > 0) {
     if (weight_[kDiffuse] > 0) p += choice(kDiffuse) * wi.z * kInvPi;
@@ -122,6 +125,11 @@ float Bsdf::pdf(const Vec3& wi) const {
 std::optional<BsdfSample> Bsdf::sample(float uLobe, const Vec2& u, float uFresnel) const {
   const Vec3& wo = wo_;
   if (empty() || wo.z <= 0) return std::nullopt;
+  if (lambertian_) {  // f·cos θ / pdf is k_d itself
+    const Vec3 wi = cosineHemisphere(u);
+    if (!(wi.z > 0)) return std::nullopt;
+    return BsdfSample{wi, kd_, wi.z * kInvPi, false, kReflected};
+  }
   int lobe = kLobeCount - 1;
   float x = uLobe * total_;
   for (int i = 0; i < kLobeCount; x -= weight_[i++])
@@ -150,7 +158,7 @@ std::optional<BsdfSample> Bsdf::sample(float uLobe, const Vec2& u, float uFresne
   }
   Vec3 wi;
   if (lobe == kDiffuse) {
-    wi = cosineHemisphere(Vec3{0, 0, 1}, u);
+    wi = cosineHemisphere(u);
   } else {
     const Vec3 h = (lobe == kCoat ? coatGgx_ : ggx_).sampleVisible(wo, u);
     wi = reflectAbout(wo, h);

@@ -57,6 +57,7 @@ class Bsdf {
   float eta_;  // n_inside/n_outside of the transmit lobe as seen from wo: ior or 1/ior
   Ggx ggx_, coatGgx_;
   bool rough_, coatRough_;
+  bool lambertian_;  // the diffuse lobe alone, uncoated: the common case, kept short
   float weight_[kLobeCount];
   float total_;
 };

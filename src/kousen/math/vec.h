@@ -9,6 +9,8 @@ namespace kousen {
 
 struct Vec2 {
   float x = 0, y = 0;
+
+  constexpr bool operator==(const Vec2&) const = default;
 };
 
 struct Vec3 {

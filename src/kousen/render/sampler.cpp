@@ -1,6 +1,7 @@
 #include "kousen/render/sampler.h"
 
 #include <array>
+#include <utility>
 
 #include "kousen/math/hash.h"
 
@@ -66,22 +67,28 @@ Sampler::Sampler(uint64_t pixelSeed, uint32_t sampleIndex)
 
 // Shuffles the order of the pixel's samples for one pair: an Owen scramble of the index is a
 // permutation that keeps every power-of-two prefix a power-of-two block.
-uint32_t Sampler::sobolIndex(uint64_t h) const {
-  return reverseBits(scrambleReversed(reversedIndex_, uint32_t(h)));
+uint32_t Sampler::sobolIndex(uint32_t seed) const {
+  return reverseBits(scrambleReversed(reversedIndex_, seed));
 }
 
 // Each coordinate is scrambled on its own, in the bit-reversed form (sobol0 is the reversed
-// index itself); 24 bits keep the largest value below 1 after rounding to float.
+// index itself); 24 bits keep the largest value below 1 after rounding to float. The pair's
+// three seeds come from one hash of the pixel's (already mixed) seed stepped by the pair: the
+// splitmix64 stream of the pixel. The third is the high half of an odd multiple of that hash,
+// whose carries make it depend on all of its bits.
 Vec2 Sampler::get2D() {
-  const uint64_t h = hashCombine(seed_, pair_++);
-  const uint32_t i = sobolIndex(h);
+  const uint64_t h = mix64(seed_ + uint64_t(pair_++) * 0x9e3779b97f4a7c15ull);
+  const uint32_t i = sobolIndex(uint32_t(h));
+  const uint32_t seedY = uint32_t((h * 0xd6e8feb86659fd93ull) >> 32);
   return {toUnit(reverseBits(scrambleReversed(i, uint32_t(h >> 32)))),
-          toUnit(reverseBits(scrambleReversed(sobol1Reversed(i), uint32_t(mix64(h)))))};
+          toUnit(reverseBits(scrambleReversed(sobol1Reversed(i), seedY)))};
 }
 
 float Sampler::get1D() {
-  const uint64_t h = hashCombine(seed_, pair_++);
-  return toUnit(reverseBits(scrambleReversed(sobolIndex(h), uint32_t(h >> 32))));
+  if (spare_ >= 0) return std::exchange(spare_, -1.0f);
+  const Vec2 v = get2D();
+  spare_ = v.y;
+  return v.x;
 }
 
 }  // namespace kousen

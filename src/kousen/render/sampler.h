@@ -18,15 +18,19 @@ class Sampler {
  public:
   Sampler(uint64_t pixelSeed, uint32_t sampleIndex);
 
-  float get1D();  // the first of a pair of its own: stratified in one dimension
+  // One dimension: two successive calls are the two coordinates of one pair (a pair costs
+  // nearly as much to make as its first coordinate alone), so each is stratified on its own
+  // and the two jointly.
+  float get1D();
   Vec2 get2D();
 
  private:
   uint64_t seed_;
   uint32_t reversedIndex_;  // the sample index, bit-reversed
   uint32_t pair_ = 0;
+  float spare_ = -1;  // the second coordinate of the last get1D's pair, or −1 once used
 
-  uint32_t sobolIndex(uint64_t h) const;
+  uint32_t sobolIndex(uint32_t seed) const;
   static float toUnit(uint32_t bits) { return float(bits >> 8) * 0x1.0p-24f; }
 };
 

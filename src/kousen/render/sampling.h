@@ -16,9 +16,15 @@ inline Vec3 aboutAxis(const Vec3& a, float cosTheta, float phi) {
       Frame::fromZ(a).fromLocal({sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta}));
 }
 
-// Cosine-weighted over the hemisphere about n: pdf cos θ / π.
+// Cosine-weighted over the hemisphere about z: pdf cos θ / π (sin² θ = u.x).
+inline Vec3 cosineHemisphere(const Vec2& u) {
+  const float sinTheta = std::sqrt(u.x), phi = 2 * std::numbers::pi_v<float> * u.y;
+  return {sinTheta * std::cos(phi), sinTheta * std::sin(phi), std::sqrt(std::max(0.0f, 1 - u.x))};
+}
+
+// The same about the unit axis n.
 inline Vec3 cosineHemisphere(const Vec3& n, const Vec2& u) {
-  return aboutAxis(n, std::sqrt(std::max(0.0f, 1 - u.x)), 2 * std::numbers::pi_v<float> * u.y);
+  return normalize(Frame::fromZ(n).fromLocal(cosineHemisphere(u)));
 }
 
 // The Phong lobe cosⁿ α about `axis` (normalized: pdf (n + 1)/(2π)·cosⁿ α): glossy reflection
