@@ -133,7 +133,7 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
         break;
     }
     if (depth + 1 >= kRouletteDepth) {
-      const float survive = std::min(1.0f, maxComponent(beta));
+      const float survive = std::min(1.0f, std::sqrt(maxComponent(beta)));
       if (!(survive > 0) || sampler.get1D() >= std::max(survive, 0.05f)) break;
       beta = beta / std::max(survive, 0.05f);
     }
