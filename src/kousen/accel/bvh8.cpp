@@ -134,8 +134,10 @@ inline V4 reciprocals(const Vec3& d) {
   return splat4(1) / (vabs(v) < tiny ? clamped : v);
 }
 
+// The hits of a packet: t, and the edge functions of vertices 1 and 2 with their sum, whose
+// quotients are the barycentrics (divided only for the closest hit, at the end).
 struct Lanes {
-  V4 t, u, v;
+  V4 t, e1, e2, det;
   int valid;
 };
 
@@ -155,7 +157,7 @@ struct Lanes {
     return ((e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0)) | ((e[0] <= 0) & (e[1] <= 0) & (e[2] <= 0));
   };
   int valid = bits(inside());
-  if (!valid) return {V4{}, V4{}, V4{}, 0};
+  if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
   // A zero may be the rounding of a product difference: decide those lanes exactly.
   if (const int zero = valid & bits((e[0] == 0) | (e[1] == 0) | (e[2] == 0))) {
     for (int m = zero; m; m &= m - 1) {
@@ -166,7 +168,7 @@ struct Lanes {
       }
     }
     valid = bits(inside());
-    if (!valid) return {V4{}, V4{}, V4{}, 0};
+    if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
   }
   const V4 det = e[0] + e[1] + e[2];
   const V4 z[3] = {r.sz * dz[0], r.sz * dz[1], r.sz * dz[2]};
@@ -175,9 +177,7 @@ struct Lanes {
   const M4 sign = M4(det) & M4{INT_MIN, INT_MIN, INT_MIN, INT_MIN};
   const V4 tScaled = V4(M4(T) ^ sign), absDet = V4(M4(det) ^ sign);
   valid &= bits((det != 0) & (tScaled > 0) & (tScaled < splat4(tMax) * absDet));
-  if (!valid) return {V4{}, V4{}, V4{}, 0};
-  const V4 invDet = splat4(1) / det;
-  const V4 t = T * invDet;
+  if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
   // A t within the rounding error of the computation is the ray's own surface (the bound of
   // Pharr, Jakob & Humphreys, pbrt 3rd ed., 3.9.6, with the shear's z unscaled in the x and y
   // terms: pbrt's form assumes |d| ≈ 1, and a ray moved into a scaled instance is not).
@@ -189,10 +189,11 @@ struct Lanes {
   const V4 deltaX = splat4(gamma(5)) * (maxX + maxDz), deltaY = splat4(gamma(5)) * (maxY + maxDz);
   const V4 deltaZ = splat4(gamma(3)) * maxZ;
   const V4 deltaE = splat4(2) * (splat4(gamma(2)) * maxX * maxY + deltaY * maxX + deltaX * maxY);
-  const V4 deltaT =
-      splat4(3) * (splat4(gamma(3)) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE) * vabs(invDet);
-  valid &= bits(t > deltaT);
-  if (!valid) return {V4{}, V4{}, V4{}, 0};
+  // t > δt with both sides multiplied by |det|, which takes the division out.
+  const V4 deltaTScaled =
+      splat4(3) * (splat4(gamma(3)) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE);
+  valid &= bits(tScaled > deltaTScaled);
+  if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
   // The hit's t again, as (p0 − o)·N / (d·N) with N = (p1 − p0) × (p2 − p0). The sum of edge
   // functions times sheared depths above rounds relative to the vertices' depths, which can be
   // a thousand times t for a ray starting near a large triangle; this rounds relative to the
@@ -207,7 +208,7 @@ struct Lanes {
   const V4 tPlane =
       (n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) / (n[0] * r.dx + n[1] * r.dy + n[2] * r.dz);
   valid &= bits((tPlane > 0) & (tPlane < splat4(tMax)));
-  return {tPlane, e[1] * invDet, e[2] * invDet, valid};
+  return {tPlane, e[1], e[2], det, valid};
 }
 
 // Seven entries a level at most, in a tree at most 100 levels deep (bvh_tree.cpp bounds the
@@ -311,7 +312,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   float tMax = ray.tMax;
   // The closest hit so far, in scalars (an optional rebuilt at every hit costs store-forwarding
   // stalls on return): a hit was found when tMax has come down.
-  float bestU = 0, bestV = 0;
+  float bestE1 = 0, bestE2 = 0, bestDet = 1;
   uint32_t bestIndex = 0;
   struct Entry {
     int32_t ref;
@@ -363,7 +364,8 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
           const int lane = __builtin_ctz(mask);
           if (l.t[lane] < tMax) {
             tMax = l.t[lane];
-            bestU = l.u[lane], bestV = l.v[lane], bestIndex = p[k].index[lane];
+            bestE1 = l.e1[lane], bestE2 = l.e2[lane], bestDet = l.det[lane];
+            bestIndex = p[k].index[lane];
           }
         }
       }
@@ -372,7 +374,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
     do {
       if (top == 0) {
         if (!(tMax < ray.tMax)) return std::nullopt;
-        return ShapeHit{tMax, bestU, bestV, bestIndex};
+        return ShapeHit{tMax, bestE1 / bestDet, bestE2 / bestDet, bestIndex};
       }
       --top;
     } while (stack[top].t > tMax);
