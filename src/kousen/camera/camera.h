@@ -36,6 +36,7 @@ class Camera {
   // that `lensSample` ∈ [0,1)² picks (ignored by a pinhole). Unit direction.
   Ray pixelRay(int column, int row, Vec2 offset, Vec2 lensSample = {0.5f, 0.5f}) const;
 
+  bool hasLens() const { return lens_.apertureRadius > 0; }  // whether lensSample counts
   const Vec3& eye() const { return eye_; }
   const Vec3& axisX() const { return x_; }
   const Vec3& axisY() const { return y_; }

@@ -59,9 +59,7 @@ double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
 std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, const Vec2& u,
                                                  float uChoice) const {
   if (emitters_.empty()) return std::nullopt;
-  // 24-bit uniform values keep at least 18 bits after rescaling to one of 64 equal shares.
-  constexpr size_t kReuseUpTo = 64;
-  const bool reuse = emitters_.size() <= kReuseUpTo;
+  const bool reuse = !usesChoice();
   const float x = reuse ? u.x : uChoice;
   const uint32_t e = uint32_t(std::min<size_t>(
       size_t(std::upper_bound(cdf_.begin(), cdf_.end(), x) - cdf_.begin()), cdf_.size() - 1));

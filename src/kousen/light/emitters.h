@@ -34,6 +34,7 @@ class Emitters {
   // all the emitters together, e.g. both triangles of a quad light. With many, the rescaled
   // value would keep too few bits, and uChoice chooses instead.
   std::optional<Sample> sample(const Vec3& from, const Vec2& u, float uChoice) const;
+  bool usesChoice() const { return emitters_.size() > kReuseUpTo; }  // whether uChoice counts
   // The solid-angle density with which sample() would draw the point `hit` of part `part` of
   // `primitive` from `from` (0 for surfaces that are not emitters).
   float pdf(const Primitive* primitive, uint32_t part, const Vec3& from,
@@ -55,6 +56,9 @@ class Emitters {
                                   std::array<Vec3, 3>* directions = nullptr);
   float choice(uint32_t e) const { return cdf_[e] - (e ? cdf_[e - 1] : 0); }
 
+  // Up to this many, u.x chooses: 24-bit uniform values keep at least 18 bits after rescaling
+  // to one of 64 equal shares.
+  static constexpr size_t kReuseUpTo = 64;
   std::vector<Emitter> emitters_;
   std::vector<float> cdf_;  // of the emitters' power, cdf_.back() = 1
   std::unordered_map<const Primitive*, std::unordered_map<uint32_t, uint32_t>> index_;

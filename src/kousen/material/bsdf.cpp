@@ -38,8 +38,8 @@ Bsdf::Bsdf(const Material& m, const Vec2& uv, const Vec3& wo, bool entering)
   weight_[kTransmit] = luminance(m.transmit);
   weight_[kPass] = luminance(m.transparency);
   weight_[kCoat] = m.coated() ? fc : 0;
-  total_ = 0;
-  for (float w : weight_) total_ += w;
+  total_ = 0, lobes_ = 0;
+  for (float w : weight_) total_ += w, lobes_ += w > 0;
   lambertian_ = total_ > 0 && total_ == weight_[kDiffuse] && !m.coated();
 }
 
@@ -120,6 +120,12 @@ float Bsdf::pdf(const Vec3& wi) const {
   if (!(cosO > 0) || !(cosI < 0)) return 0;
   const float denom = (cosI + cosO / eta_) * (cosI + cosO / eta_);
   return choice(kTransmit) * (1 - dielectricFresnel(cosO)) * ggx_.visibleD(wo, h) * (-cosI / denom);
+}
+
+std::optional<BsdfSample> Bsdf::sample(Sampler& sampler) const {
+  const float uLobe = lobes_ > 1 ? sampler.get1D() : 0.5f;
+  const Vec2 u = sampler.get2D();
+  return sample(uLobe, u, weight_[kTransmit] > 0 ? sampler.get1D() : 0.5f);
 }
 
 std::optional<BsdfSample> Bsdf::sample(float uLobe, const Vec2& u, float uFresnel) const {

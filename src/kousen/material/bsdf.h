@@ -4,6 +4,7 @@
 
 #include "kousen/material/material.h"
 #include "kousen/material/microfacet.h"
+#include "kousen/render/sampler.h"
 
 namespace kousen {
 
@@ -40,6 +41,9 @@ class Bsdf {
   // uLobe chooses the lobe, u the direction, uFresnel between a dielectric's reflection and
   // refraction. Nothing when the sampled direction leaves the hemisphere its lobe allows.
   std::optional<BsdfSample> sample(float uLobe, const Vec2& u, float uFresnel) const;
+  // The same, drawing from `sampler` only the choices this BSDF has to make: a lobe when more
+  // than one has weight, reflection or refraction when it transmits.
+  std::optional<BsdfSample> sample(Sampler& sampler) const;
 
   bool empty() const { return !(total_ > 0); }
   bool hasNonDelta() const;  // whether light sampling can find anything
@@ -60,6 +64,7 @@ class Bsdf {
   bool lambertian_;  // the diffuse lobe alone, uncoated: the common case, kept short
   float weight_[kLobeCount];
   float total_;
+  int lobes_;  // how many have weight
 };
 
 }  // namespace kousen

@@ -43,8 +43,10 @@ Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Frame& frame
   if (strategy_ == Strategy::kBsdfOnly) return sum;
   const float envChoice = environmentChoice();
   if (envChoice == 0 && emitters_.empty()) return sum;
-  // One light sample: the environment or an emitter, chosen with probability envChoice.
-  float choose = sampler.get1D();
+  // One light sample: the environment or an emitter, chosen with probability envChoice. The
+  // choice is drawn only when there is one to make.
+  const bool choice = (envChoice > 0 && envChoice < 1) || emitters_.usesChoice();
+  float choose = choice ? sampler.get1D() : 0;
   const Vec2 u = sampler.get2D();
   Vec3 wi, target;
   Rgb le;
@@ -110,9 +112,7 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
     if (bsdf.empty()) break;
     if (bsdf.hasNonDelta()) radiance += beta * directLight(si, frame, ng, bsdf, sampler, counts);
 
-    const float uLobe = sampler.get1D();
-    const Vec2 u = sampler.get2D();
-    const auto bs = bsdf.sample(uLobe, u, sampler.get1D());
+    const auto bs = bsdf.sample(sampler);
     if (!bs) break;
     const Vec3 wi = frame.fromLocal(bs->wi);
     // A scattered direction on the other side of the surface than its lobe meant: the shading

@@ -41,7 +41,7 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
           const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
           // From the pixel's own count: a resumed film may be ragged.
           for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
-            // The position in the pixel, the lens, then the integrator. Sobol points are
+            // The position in the pixel, the lens (if any), then the integrator. Sobol points are
             // stratified in every 2^a × 2^b grid: an edge parallel to the image axes (the
             // Cornell box's) is resolved far better than by jitter in a √spp × √spp grid.
             Sampler sampler(mix64(pixelSeed), film.samples[i]);
@@ -49,7 +49,7 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
             const PixelFilter::Sample f =
                 job.filter.sample(job.spp == 1 ? Vec2{0.5f, 0.5f} : position);
             const Vec2 offset{f.offset.x + 0.5f, f.offset.y + 0.5f};
-            const Vec2 lens = sampler.get2D();
+            const Vec2 lens = camera.hasLens() ? sampler.get2D() : Vec2{0.5f, 0.5f};
             Ray ray = camera.pixelRay(x, y, offset, lens);
             if (job.motionBlur) ray.time = sampler.get1D();
             const Rgb value = integrator.li(ray, sampler, counts) * f.weight;

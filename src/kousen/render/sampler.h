@@ -7,7 +7,8 @@
 namespace kousen {
 
 // The random numbers one sample of one pixel consumes, dimension after dimension (camera
-// jitter, then per bounce: light choice, light point, direction, Russian roulette, ...).
+// jitter, then per bounce: light choice, light point, lobe, direction, Russian roulette, ...;
+// a choice with only one outcome draws nothing).
 // Each pair of dimensions is the first two dimensions of the Sobol sequence, Owen-scrambled
 // (by a hash that keeps the nested stratification, after Burley 2020), and with its index
 // shuffled the same way so that pairs are independent of each other. Over a pixel's first 2^k
