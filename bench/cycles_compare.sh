@@ -39,25 +39,36 @@ cycles_ref_s=$(cycles 1024 1000 "$work/cycles-ref.exr")
 echo "| renderer | spp | render s | RMSE vs reference | RMSE, reference noise removed |"
 echo "|---|---|---|---|---|"
 rows=()
-for spp in $kousen_spp; do
-  s=$(kousen "$spp" 7 "$work/k$spp.exr")
-  rows+=("kousen $spp $s $(rmse "$work/k$spp.exr" "$work/ref.exr")")
-done
-for spp in $cycles_spp; do
-  s=$(cycles "$spp" 7 "$work/c$spp.exr")
-  rows+=("cycles $spp $s $(rmse "$work/c$spp.exr" "$work/ref.exr")")
+# Interleaved, sample count by sample count, so that the shared machine's slower and faster
+# minutes fall on both renderers alike.
+for spp in $(printf '%s\n' $kousen_spp $cycles_spp | sort -nu); do
+  if [[ " $kousen_spp " == *" $spp "* ]]; then
+    s=$(kousen "$spp" 7 "$work/k$spp.exr")
+    rows+=("kousen $spp $s $(rmse "$work/k$spp.exr" "$work/ref.exr")")
+  fi
+  if [[ " $cycles_spp " == *" $spp "* ]]; then
+    s=$(cycles "$spp" 7 "$work/c$spp.exr")
+    rows+=("cycles $spp $s $(rmse "$work/c$spp.exr" "$work/ref.exr")")
+  fi
 done
 printf '%s\n' "${rows[@]}" | python3 -c '
 import math, sys
 ref_spp, noise64, cycles_ref_rmse, cycles_ref_s = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
 ref_var = noise64 ** 2 / 2 * 64 / ref_spp
-fit = {}
-for line in sys.stdin:
+fit, points = {}, {}
+for line in sorted(sys.stdin, key=lambda l: (l.split()[0] != "kousen", int(l.split()[1]))):
     r, spp, s, e = line.split()
     s, e = float(s), float(e)
     clean = math.sqrt(max(0.0, e * e - ref_var))
     print(f"| {r} | {spp} | {s:.2f} | {e:.5f} | {clean:.5f} |")
     fit.setdefault(r, []).append(clean * math.sqrt(s))  # RMSE ~ c / sqrt(time)
+    points.setdefault(r, []).append((s, clean))
+def time_at(r, rmse):  # log-log interpolation between the measured points that bracket rmse
+    p = sorted(points[r])
+    for (t0, e0), (t1, e1) in zip(p, p[1:]):
+        if e1 <= rmse <= e0:
+            return t0 * (t1 / t0) ** (math.log(e0 / rmse) / math.log(e0 / e1))
+    return float("nan")
 c = {r: sum(v) / len(v) for r, v in fit.items()}
 ck, cc = c["kousen"], c["cycles"]
 target = cc / math.sqrt(60)
@@ -68,4 +79,9 @@ print(f"Cycles 1024 spp ({cycles_ref_s:.1f} s) against the Kousen reference: RMS
       f"(both references noisy: expected about {math.sqrt(ref_var + noise64 ** 2 / 2 * 64 / 1024):.5f} if they agree)")
 print(f"Fitted RMSE*sqrt(seconds): Kousen {ck:.5f}, Cycles {cc:.5f}")
 print(f"Cycles reaches RMSE {target:.5f} in 60 s; Kousen reaches it in {t_k:.1f} s ({t_k / 60:.2f}x Cycles time; goal <= 0.5)")
+e60 = next((e0 * (e1 / e0) ** (math.log(60 / t0) / math.log(t1 / t0))
+            for (t0, e0), (t1, e1) in zip(sorted(points["cycles"]), sorted(points["cycles"])[1:])
+            if t0 <= 60 <= t1), float("nan"))
+tk = time_at("kousen", e60)
+print(f"Without the fit, between measured points: Cycles at 60 s RMSE {e60:.5f}; Kousen reaches it in {tk:.1f} s ({tk / 60:.2f}x)")
 ' "$ref_spp" "$noise64" "$(rmse "$work/cycles-ref.exr" "$work/ref.exr")" "$cycles_ref_s"
