@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -45,6 +46,20 @@ double binnedChiSquare(const Vec3& axis, Sample sample, Cdf cdf, int polar, int 
 // 63 degrees of freedom: χ² > 110 has probability below 1e-4 for a correct sampler. (The
 // Sobol points are stratified, so a correct sampler lands far below.)
 constexpr double kCritical63 = 110, kCritical15 = 43;
+
+TEST(DirectionSampling, CosSinTurnMatchesLibm) {
+  double worst = 0;
+  for (uint32_t i = 0; i < (1u << 20); ++i) {
+    const float u = float(i) * 0x1.0p-20f;
+    const Vec2 cs = cosSinTurn(u);
+    const double phi = 2 * std::numbers::pi * double(u);
+    worst = std::max({worst, std::abs(cs.x - std::cos(phi)), std::abs(cs.y - std::sin(phi))});
+  }
+  EXPECT_LT(worst, 2e-7);
+  const Vec2 last = cosSinTurn(0.99999994f);  // the largest u below 1
+  EXPECT_NEAR(last.x, 1, 1e-7);
+  EXPECT_LE(std::abs(last.y), 1e-6f);
+}
 
 TEST(DirectionSampling, CosineHemisphereMatchesCosOverPi) {
   const Vec3 z{0, 0, 1};
