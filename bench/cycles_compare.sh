@@ -10,8 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ref_spp=${REF_SPP:-2048}
-kousen_spp=${KOUSEN_SPP:-16 32 64 128 256}
-cycles_spp=${CYCLES_SPP:-16 32 64 128 256 320}
+kousen_spp=$(echo ${KOUSEN_SPP:-16 32 64 128 256})  # echo: one space between entries
+cycles_spp=$(echo ${CYCLES_SPP:-16 32 64 128 256 320})
 ./scripts/setup.sh --bench >&2
 ./scripts/build.sh >&2
 work=${WORK:-$(mktemp -d)}
@@ -66,7 +66,7 @@ for line in sorted(sys.stdin, key=lambda l: (l.split()[0] != "kousen", int(l.spl
 def time_at(r, rmse):  # log-log interpolation between the measured points that bracket rmse
     p = sorted(points[r])
     for (t0, e0), (t1, e1) in zip(p, p[1:]):
-        if e1 <= rmse <= e0:
+        if 0 < e1 < e0 and e1 <= rmse <= e0:
             return t0 * (t1 / t0) ** (math.log(e0 / rmse) / math.log(e0 / e1))
     return float("nan")
 c = {r: sum(v) / len(v) for r, v in fit.items()}
@@ -81,7 +81,7 @@ print(f"Fitted RMSE*sqrt(seconds): Kousen {ck:.5f}, Cycles {cc:.5f}")
 print(f"Cycles reaches RMSE {target:.5f} in 60 s; Kousen reaches it in {t_k:.1f} s ({t_k / 60:.2f}x Cycles time; goal <= 0.5)")
 e60 = next((e0 * (e1 / e0) ** (math.log(60 / t0) / math.log(t1 / t0))
             for (t0, e0), (t1, e1) in zip(sorted(points["cycles"]), sorted(points["cycles"])[1:])
-            if t0 <= 60 <= t1), float("nan"))
+            if 0 < t0 < t1 and e0 > 0 and e1 > 0 and t0 <= 60 <= t1), float("nan"))
 tk = time_at("kousen", e60)
 print(f"Without the fit, between measured points: Cycles at 60 s RMSE {e60:.5f}; Kousen reaches it in {tk:.1f} s ({tk / 60:.2f}x)")
 ' "$ref_spp" "$noise64" "$(rmse "$work/cycles-ref.exr" "$work/ref.exr")" "$cycles_ref_s"

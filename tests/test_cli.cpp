@@ -305,6 +305,17 @@ TEST(Signals, InterruptSavesTheSamplesSoFarAndResumeFinishesBitForBit) {
       kousen("render" + kSlow + "--seed 5 -o " + resumed.string() + " --resume " + ckpt.string());
   EXPECT_EQ(other.status, 2);
   EXPECT_NE(other.err.find("another scene or other settings"), std::string::npos) << other.err;
+
+  // And one made by a version of Kousen whose sample sequence differs (format C1).
+  {
+    std::fstream f(ckpt, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(7);
+    f.put('1');
+  }
+  const CliRun old =
+      kousen("render" + kSlow + "-o " + resumed.string() + " --resume " + ckpt.string());
+  EXPECT_EQ(old.status, 2);
+  EXPECT_NE(old.err.find("another version of Kousen"), std::string::npos) << old.err;
 }
 
 TEST(Signals, TermStopsLikeIntAndASecondInterruptQuitsAtOnce) {

@@ -18,11 +18,9 @@ Emitters::Emitters(const Aggregate& aggregate) {
       const float area = p->shape->sampleArea(k, {0.5f, 0.5f}).area;
       if (!(area > 0) || !std::isfinite(area)) continue;  // a degenerate triangle emits nothing
       index_[p][k] = uint32_t(emitters_.size());
-      Emitter& em = emitters_.emplace_back(Emitter{p, k, m, area, p->shape->triangle(k), {}, 0});
-      if (const auto& v = em.triangle) {
+      Emitter& em = emitters_.emplace_back(Emitter{p, k, m, area, p->shape->triangle(k), {}});
+      if (const auto& v = em.triangle)
         em.normal = normalize(cross((*v)[1] - (*v)[0], (*v)[2] - (*v)[0]));
-        em.planeOffset = dot(em.normal, (*v)[0]);
-      }
       total += double(luminance(m->emission)) * area;
       cdf_.push_back(float(total));
     }
@@ -41,7 +39,8 @@ double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
   if (!em.triangle) return 0;
   // Every point of the triangle is at least its plane's distance h away, so Ω ≤ area / h²:
   // most receivers are decided without the spherical computation.
-  const float h = std::abs(em.planeOffset - dot(em.normal, from));
+  // From v0 − from, which rounds relative to the distance rather than to the coordinates.
+  const float h = std::abs(dot((*em.triangle)[0] - from, em.normal));
   if (double(em.area) < kMin * double(h) * double(h)) return 0;
   std::array<Vec3, 3> w;
   for (int k = 0; k < 3; ++k) {
@@ -74,7 +73,7 @@ std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, const Vec2& u
     const auto w = sampleSphericalTriangle(corners[0], corners[1], corners[2], omega, uArea);
     if (!w) return std::nullopt;
     const Vec3& n = em.normal;
-    const float t = (em.planeOffset - dot(n, from)) / dot(*w, n);
+    const float t = dot((*em.triangle)[0] - from, n) / dot(*w, n);
     const Rgb radiance = em.material->emitted(n, -*w);
     if (!(t > 0) || !std::isfinite(t) || maxComponent(radiance) <= 0) return std::nullopt;
     return Sample{from + *w * t, *w, t * t, radiance, float(choice(e) / omega)};

@@ -47,8 +47,7 @@ class Emitters {
     const Material* material;
     float area;
     std::optional<std::array<Vec3, 3>> triangle;
-    Vec3 normal;        // a triangle's unit normal,
-    float planeOffset;  // and its plane's offset along it: the distance test costs one dot
+    Vec3 normal;  // a triangle's unit normal: the distance test costs one dot product
   };
   // The solid angle of a triangle emitter from `from` when it is to be sampled by solid angle;
   // 0 when by area.

@@ -40,7 +40,7 @@ Bsdf::Bsdf(const Material& m, const Vec2& uv, const Vec3& wo, bool entering)
   weight_[kCoat] = m.coated() ? fc : 0;
   total_ = 0, lobes_ = 0;
   for (float w : weight_) total_ += w, lobes_ += w > 0;
-  lambertian_ = total_ > 0 && total_ == weight_[kDiffuse] && !m.coated();
+  lambertian_ = lobes_ == 1 && weight_[kDiffuse] > 0 && !m.coated();
 }
 
 Rgb Bsdf::reflectance(float cosI) const { return m_.reflectAt(cosI); }

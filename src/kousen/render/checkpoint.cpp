@@ -13,7 +13,9 @@ namespace kousen {
 
 namespace {
 
-constexpr char kMagic[8] = {'K', 'O', 'U', 'S', 'E', 'N', 'C', '1'};
+// The last character is the version of the sample sequence as well as of the layout: a film
+// may only be continued by the same sampler (2: one 1D pair per two draws, 2026-12-13).
+constexpr char kMagic[8] = {'K', 'O', 'U', 'S', 'E', 'N', 'C', '2'};
 
 struct Header {
   char magic[8];
@@ -46,6 +48,11 @@ Film readCheckpoint(const std::filesystem::path& path, uint64_t fingerprint, int
   in.seekg(0);
   Header h{};
   in.read(reinterpret_cast<char*>(&h), sizeof h);
+  if (in && std::memcmp(h.magic, kMagic, 7) == 0 && h.magic[7] != kMagic[7])
+    throw InputError(fmt::format(
+        "{}: this checkpoint was made by another version of Kousen, whose samples this one "
+        "cannot continue; render again without resuming",
+        path.string()));
   if (!in || std::memcmp(h.magic, kMagic, 8) != 0)
     throw InputError(fmt::format("{}: not a Kousen checkpoint", path.string()));
   if (h.fingerprint != fingerprint || int(h.width) != width || int(h.height) != height)
