@@ -43,12 +43,14 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr,
-                 "usage: embree_trace MESH RAYS [-o HITS] [--threads N] [--reps R] [--occluded]\n");
+    std::fprintf(
+        stderr,
+        "usage: embree_trace MESH RAYS [-o HITS] [--threads N] [--reps R] [--build-reps B] "
+        "[--occluded]\n");
     return 2;
   }
   std::string hitsPath;
-  int threads = 0, reps = 1;
+  int threads = 0, reps = 1, buildReps = 1;
   bool occluded = false;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
@@ -58,6 +60,8 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     else if (a == "--reps" && i + 1 < argc)
       reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--build-reps" && i + 1 < argc)
+      buildReps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--occluded")
       occluded = true;
     else
@@ -72,26 +76,35 @@ int main(int argc, char** argv) {
   const std::string config = "threads=" + std::to_string(threads);
   RTCDevice device = rtcNewDevice(config.c_str());
   rtcSetDeviceMemoryMonitorFunction(device, trackMemory, nullptr);
-  const int64_t before = liveBytes;
-  const auto buildStart = std::chrono::steady_clock::now();
-  RTCScene scene = rtcNewScene(device);
-  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                        RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                        mesh.positions.size()));
-  for (size_t i = 0; i < mesh.positions.size(); ++i) std::memcpy(v + 3 * i, &mesh.positions[i], 12);
-  auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
-                                                             RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
-                                                             mesh.triangleCount()));
-  std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
-  rtcCommitGeometry(geom);
-  rtcAttachGeometry(scene, geom);
-  rtcReleaseGeometry(geom);
-  arena.execute([&] { rtcCommitScene(scene); });
-  const double buildSeconds = secondsSince(buildStart);
-  // The vertex and index copies are the mesh, not the BVH: count what the build added.
-  const int64_t bvhBytes =
-      liveBytes - before - int64_t(mesh.positions.size() * 12 + mesh.indices.size() * 4);
+  // Built buildReps times like Kousen's (median and first reported); the last one is traced.
+  RTCScene scene = nullptr;
+  std::vector<double> buildTimes;
+  int64_t bvhBytes = 0;
+  for (int rep = 0; rep < buildReps; ++rep) {
+    if (scene) rtcReleaseScene(scene);
+    const int64_t before = liveBytes;
+    const auto buildStart = std::chrono::steady_clock::now();
+    scene = rtcNewScene(device);
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          mesh.positions.size()));
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+      std::memcpy(v + 3 * i, &mesh.positions[i], 12);
+    auto* idx = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(uint32_t), mesh.triangleCount()));
+    std::memcpy(idx, mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t));
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcReleaseGeometry(geom);
+    arena.execute([&] { rtcCommitScene(scene); });
+    buildTimes.push_back(secondsSince(buildStart));
+    // The vertex and index copies are the mesh, not the BVH: count what the build added.
+    bvhBytes = liveBytes - before - int64_t(mesh.positions.size() * 12 + mesh.indices.size() * 4);
+  }
+  const double firstBuild = buildTimes.front();
+  std::sort(buildTimes.begin(), buildTimes.end());
 
   std::vector<HitRecord> hits(rays.size());
   std::vector<double> times;
@@ -128,7 +141,9 @@ int main(int argc, char** argv) {
   if (!hitsPath.empty()) writeHits(hitsPath, hits);
   const size_t hitCount = size_t(std::count_if(
       hits.begin(), hits.end(), [](const HitRecord& h) { return h.prim != kMissPrim; }));
-  const nlohmann::json line = {{"build_ms", buildSeconds * 1e3},
+  const nlohmann::json line = {{"build_ms", buildTimes[buildTimes.size() / 2] * 1e3},
+                               {"build_first_ms", firstBuild * 1e3},
+                               {"build_reps", buildReps},
                                {"rays", rays.size()},
                                {"reps", reps},
                                {"median_s", median},

@@ -3,7 +3,9 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <random>
+#include <stdexcept>
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
@@ -318,6 +320,52 @@ TEST(MeshShape, BottomLevelTreeAgreesWithTriangleByTriangle) {
     EXPECT_LT(length(si.p - ray.at(a->t)), 1e-3f) << "ray " << i;
   }
   EXPECT_GT(hits, 2000);
+}
+
+// The eight-wide tree's packets are filled leaf by leaf in parallel and the degenerate
+// triangles are found in parallel: with two workers the tree must answer exactly as with one,
+// and the shape's box is that of the triangles with area.
+TEST(MeshShape, ParallelBuildAnswersLikeTheSequentialOne) {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(-50, 50), s(-1, 1);
+  auto mesh = std::make_shared<TriangleMesh>();
+  Bounds3 box;
+  for (uint32_t i = 0; i < 60000; ++i) {
+    const Vec3 c{u(rng), u(rng), u(rng)};
+    for (int k = 0; k < 3; ++k) mesh->positions.push_back(c + Vec3{s(rng), s(rng), s(rng)});
+    if (i % 97 == 0) {  // degenerate, and far outside the rest: it must not widen the box
+      for (int k = 1; k <= 3; ++k) mesh->positions.end()[-k] = Vec3{1e4f, 0, 0};
+    } else {
+      for (int k = 1; k <= 3; ++k) box.extend(mesh->positions.end()[-k]);
+    }
+    for (int k = 0; k < 3; ++k) mesh->indices.push_back(3 * i + k);
+  }
+  std::optional<MeshShape> one, two;
+  withWorkers(1, [&] { one.emplace(mesh); });
+  withWorkers(2, [&] { two.emplace(mesh); });
+  EXPECT_EQ(two->degenerateCount(), one->degenerateCount());
+  EXPECT_EQ(two->degenerateCount(), 619u);
+  EXPECT_TRUE(two->bounds().lo == box.lo && two->bounds().hi == box.hi);
+  EXPECT_EQ(two->memoryBytes(), one->memoryBytes());
+  std::normal_distribution<float> g;
+  int hits = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Ray ray{{u(rng), u(rng), u(rng)}, {g(rng), g(rng), g(rng)}};
+    const auto a = one->intersect(ray), b = two->intersect(ray);
+    ASSERT_EQ(bool(a), bool(b)) << "ray " << i;
+    EXPECT_EQ(one->occluded(ray), two->occluded(ray)) << "ray " << i;
+    if (!a) continue;
+    ++hits;
+    ASSERT_TRUE(a->t == b->t && a->index == b->index && a->u == b->u && a->v == b->v)
+        << "ray " << i;
+  }
+  EXPECT_GT(hits, 5000);
+}
+
+TEST(BvhTree, PacketSizeMustBeAPowerOfTwo) {
+  const std::vector<Bounds3> boxes(3, Bounds3{Vec3{0}, Vec3{1}});
+  EXPECT_THROW(BvhTree(boxes, {.maxLeaf = 8, .packet = 3}), std::invalid_argument);
+  EXPECT_NO_THROW(BvhTree(boxes, {.maxLeaf = 8, .packet = 8}));
 }
 
 TEST(MeshShape, RaysFromInsideAClosedSphereFarFromTheOriginDoNotEscape) {

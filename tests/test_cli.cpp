@@ -186,15 +186,16 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   const fs::path rays = temp("kousen-cli.rays"), hits = temp("kousen-cli.hits");
   ASSERT_EQ(kousen("rays " + mesh + " --kind primary -n 1000 -o " + rays.string()).status, 0);
   EXPECT_EQ(fs::file_size(rays), 16u + 1000 * 32);
-  const CliRun r =
-      kousen("trace " + mesh + " " + rays.string() + " --reps 3 --threads 2 -o " + hits.string());
+  const CliRun r = kousen("trace " + mesh + " " + rays.string() +
+                          " --reps 3 --build-reps 3 --threads 2 -o " + hits.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key :
-       {"build_ms", "rays", "reps", "median_s", "mrays_per_s", "hits", "bvh_bytes"})
+  for (const char* key : {"build_ms", "build_first_ms", "rays", "reps", "median_s", "mrays_per_s",
+                          "hits", "bvh_bytes"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["rays"], 1000);
   EXPECT_EQ(j["reps"], 3);
+  EXPECT_EQ(j["build_reps"], 3);
   EXPECT_GT(j["hits"], 300);  // the box fills much of the camera's view
   EXPECT_EQ(fs::file_size(hits), 16u + 1000 * 16);
   EXPECT_EQ(kousen("trace " + mesh + " " + mesh).status, 2);  // not a rays file

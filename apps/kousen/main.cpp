@@ -93,6 +93,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   trace->add_option("--reps", t.reps, "Trace the batch this many times; the median is reported")
       ->check(CLI::Range(1, 1000));
+  trace
+      ->add_option("--build-reps", t.buildReps,
+                   "Build the BVH this many times; the median is reported (and the first)")
+      ->check(CLI::Range(1, 1000));
   trace->add_flag("--occluded", t.occluded, "Any-hit (shadow) queries instead of closest hits");
 
   kousen::RaysOptions r;

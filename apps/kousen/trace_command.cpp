@@ -27,12 +27,19 @@ int runTrace(const TraceOptions& o) {
     const std::vector<RayRecord> rays = readRays(o.rays);
     const int threads = workerCount(o.threads);
     // The build uses the same workers as the trace: the two are compared with Embree's at the
-    // same thread count.
-    const auto buildStart = std::chrono::steady_clock::now();
+    // same thread count. Each build but the first starts from memory the process has touched
+    // before, so the first is reported too.
     std::optional<MeshShape> built;
-    withWorkers(threads, [&] { built.emplace(file.mesh); });
+    std::vector<double> buildTimes;
+    for (int rep = 0; rep < o.buildReps; ++rep) {
+      built.reset();
+      const auto start = std::chrono::steady_clock::now();
+      withWorkers(threads, [&] { built.emplace(file.mesh); });
+      buildTimes.push_back(secondsSince(start));
+    }
     const MeshShape& mesh = *built;
-    const double buildSeconds = secondsSince(buildStart);
+    const double firstBuild = buildTimes.front();
+    std::sort(buildTimes.begin(), buildTimes.end());
     std::vector<double> times;
     std::vector<HitRecord> hits;
     for (int rep = 0; rep < o.reps; ++rep) {
@@ -46,7 +53,9 @@ int runTrace(const TraceOptions& o) {
     const size_t hitCount = size_t(std::count_if(
         hits.begin(), hits.end(), [](const HitRecord& h) { return h.prim != kMissPrim; }));
     const nlohmann::json line = {
-        {"build_ms", buildSeconds * 1e3},
+        {"build_ms", buildTimes[buildTimes.size() / 2] * 1e3},
+        {"build_first_ms", firstBuild * 1e3},
+        {"build_reps", o.buildReps},
         {"rays", rays.size()},
         {"reps", o.reps},
         {"median_s", median},

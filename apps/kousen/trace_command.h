@@ -7,12 +7,12 @@ namespace kousen {
 
 struct TraceOptions {
   std::string mesh, rays, hits;
-  int threads = 0, reps = 1;
+  int threads = 0, reps = 1, buildReps = 1;
   bool occluded = false;
 };
 
-// `kousen trace`: builds the mesh's BVH, traces the batch `reps` times, writes the hits of the
-// last run, prints one JSON line. Returns the exit status.
+// `kousen trace`: builds the mesh's BVH `buildReps` times, traces the batch `reps` times, writes
+// the hits of the last run, prints one JSON line. Returns the exit status.
 int runTrace(const TraceOptions& options);
 
 struct RaysOptions {

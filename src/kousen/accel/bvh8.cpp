@@ -229,19 +229,25 @@ Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
   });
   for (const Bounds3& b : boxes) reach_ = max(reach_, max(abs(b.lo), abs(b.hi)));
   const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4});
-  // Reserved once (growing would copy): a packet per started four items of each leaf, and at
-  // most one eight-wide node per binary inner node (the pages of the unused rest are never
-  // touched).
-  size_t packets = 0;
-  for (const BvhTree::Node& n : tree.nodes()) packets += (n.count + 3) / 4;
-  packets_.reserve(packets);
+  bounds_ = tree.nodes()[0].bounds;
+  // At most one eight-wide node per binary inner node, reserved once (growing would copy; the
+  // pages of the unused rest are never touched).
   nodes_.reserve(tree.stats().leaves);
   nodes_.push_back({});
-  collapse(tree, triangles, mesh, 0, 0);
+  std::vector<LeafPackets> leaves;
+  leaves.reserve(tree.stats().leaves);
+  size_t packets = 0;
+  collapse(tree, 0, 0, leaves, packets);
+  // The nodes are laid out; filling the packets (gathering every vertex) is the bulk of the work
+  // and each leaf's packets are its own, so the leaves are filled side by side.
+  packets_.resize(packets);
+  parallelFor(leaves.size(), 1024, 0, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) fill(tree, triangles, mesh, leaves[i]);
+  });
 }
 
-void Bvh8::collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
-                    const TriangleMesh& mesh, uint32_t binaryNode, uint32_t into) {
+void Bvh8::collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
+                    std::vector<LeafPackets>& leaves, size_t& packets) {
   const auto& bin = tree.nodes();
   // Up to eight children: open the largest inner child until there are eight (or only leaves).
   uint32_t kids[8];
@@ -271,7 +277,6 @@ void Bvh8::collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
   for (int a = 0; a < 3; ++a)
     node.bounds[a] = splat8(kInfinity), node.bounds[a + 3] = splat8(-kInfinity);
   for (int32_t& c : node.child) c = 0;
-  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   for (int i = 0; i < count; ++i) {
     const BvhTree::Node& k = bin[kids[i]];
     for (int a = 0; a < 3; ++a)
@@ -281,27 +286,34 @@ void Bvh8::collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
       nodes_.push_back({});
       continue;
     }
-    const uint32_t first = uint32_t(packets_.size()), packets = (k.count + 3) / 4;
-    node.child[i] = ~int32_t(first * 16 + packets);
-    for (uint32_t begin = k.offset; begin < k.offset + k.count; begin += 4) {
-      Packet p;
-      for (auto& vertex : p.p)
-        for (V4& axis : vertex) axis = splat4(kNaN);
-      for (uint32_t& index : p.index) index = 0;
-      for (uint32_t lane = 0; lane < 4 && begin + lane < k.offset + k.count; ++lane) {
-        const uint32_t t = triangles[tree.order()[begin + lane]];
-        for (int v = 0; v < 3; ++v) {
-          const Vec3& q = mesh.positions[mesh.indices[3 * size_t(t) + v]];
-          for (int a = 0; a < 3; ++a) p.p[v][a][lane] = q[a];
-        }
-        p.index[lane] = t;
-      }
-      packets_.push_back(p);
-    }
+    const uint32_t first = uint32_t(packets), n = (k.count + 3) / 4;
+    node.child[i] = ~int32_t(first * 16 + n);
+    leaves.push_back({kids[i], first});
+    packets += n;
   }
   nodes_[into] = node;
   for (int i = 0; i < count; ++i)
-    if (!bin[kids[i]].count) collapse(tree, triangles, mesh, kids[i], uint32_t(node.child[i]));
+    if (!bin[kids[i]].count) collapse(tree, kids[i], uint32_t(node.child[i]), leaves, packets);
+}
+
+void Bvh8::fill(const BvhTree& tree, const std::vector<uint32_t>& triangles,
+                const TriangleMesh& mesh, const LeafPackets& leaf) {
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  const BvhTree::Node& k = tree.nodes()[leaf.binaryNode];
+  Packet* p = &packets_[leaf.firstPacket];
+  for (uint32_t begin = k.offset; begin < k.offset + k.count; begin += 4, ++p) {
+    for (auto& vertex : p->p)
+      for (V4& axis : vertex) axis = splat4(kNaN);
+    for (uint32_t& index : p->index) index = 0;
+    for (uint32_t lane = 0; lane < 4 && begin + lane < k.offset + k.count; ++lane) {
+      const uint32_t t = triangles[tree.order()[begin + lane]];
+      for (int v = 0; v < 3; ++v) {
+        const Vec3& q = mesh.positions[mesh.indices[3 * size_t(t) + v]];
+        for (int a = 0; a < 3; ++a) p->p[v][a][lane] = q[a];
+      }
+      p->index[lane] = t;
+    }
+  }
 }
 
 std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {

@@ -28,6 +28,8 @@ class Bvh8 {
   bool occluded(const Ray& ray) const;
 
   size_t memoryBytes() const;
+  // The box of all the triangles in the tree (empty for none).
+  const Bounds3& bounds() const { return bounds_; }
 
   typedef float V8 __attribute__((vector_size(32)));
   typedef int32_t M8 __attribute__((vector_size(32)));
@@ -46,11 +48,20 @@ class Bvh8 {
   };
 
  private:
-  void collapse(const BvhTree& tree, const std::vector<uint32_t>& triangles,
-                const TriangleMesh& mesh, uint32_t binaryNode, uint32_t into);
+  struct LeafPackets {
+    uint32_t binaryNode;   // a leaf of the binary tree
+    uint32_t firstPacket;  // where its packets go
+  };
+  // Lays out the eight-wide node `into` over the binary subtree at binaryNode (and, recursively,
+  // its inner children), listing the leaves and counting their packets.
+  void collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
+                std::vector<LeafPackets>& leaves, size_t& packets);
+  void fill(const BvhTree& tree, const std::vector<uint32_t>& triangles, const TriangleMesh& mesh,
+            const LeafPackets& leaf);
 
   BvhTree::Array<Node> nodes_;
   BvhTree::Array<Packet> packets_;
+  Bounds3 bounds_;
   Vec3 reach_{
       0.0f};  // the largest |coordinate| of any vertex, per axis (bounds the box tests' rounding)
 };

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <memory>
+#include <stdexcept>
 
 #include "kousen/util/parallel.h"
 
@@ -35,16 +38,26 @@ struct BvhTree::Item {
 };
 
 BvhTree::BvhTree(std::span<const Bounds3> boxes, const Options& options) : options_(options) {
+  if (!std::has_single_bit(options.packet))
+    throw std::invalid_argument("BvhTree: the packet size must be a power of two");
   if (boxes.empty()) return;
-  Array<Item> items(boxes.size());
-  parallelFor(boxes.size(), 16384, 0, [&](size_t begin, size_t end) {
+  // Raw storage, written by the workers side by side: a vector would first zero all of it on
+  // one thread, and the first touch of the pages is what costs on these machines.
+  const size_t n = boxes.size();
+  const auto release = [n](Item* p) { HugePageAllocator<Item>().deallocate(p, n); };
+  const std::unique_ptr<Item, decltype(release)> storage(HugePageAllocator<Item>().allocate(n),
+                                                         release);
+  const std::span<Item> items(storage.get(), n);
+  parallelFor(n, 16384, 0, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i)
-      items[i] = {boxes[i], (boxes[i].lo + boxes[i].hi) * 0.5f, uint32_t(i)};
+      new (&items[i]) Item{boxes[i], (boxes[i].lo + boxes[i].hi) * 0.5f, uint32_t(i)};
   });
-  nodes_.reserve(2 * items.size());
-  build(items, 0, items.size(), 1, nodes_, stats_);
-  order_.reserve(items.size());
-  for (const Item& it : items) order_.push_back(it.index);
+  nodes_.reserve(2 * n);
+  build(items, 0, n, 1, nodes_, stats_);
+  order_.resize(n);
+  parallelFor(n, 16384, 0, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) order_[i] = items[i].index;
+  });
   const float rootArea = area(nodes_[0].bounds);
   for (const Node& n : nodes_) {
     const double rel = rootArea > 0 ? area(n.bounds) / rootArea : 1;
@@ -55,7 +68,7 @@ BvhTree::BvhTree(std::span<const Bounds3> boxes, const Options& options) : optio
 
 // Appends the subtree over items[begin, end) to `out`, whose indices are relative to its own
 // start (a concurrently built second subtree has an array of its own, spliced in after).
-uint32_t BvhTree::build(Array<Item>& items, size_t begin, size_t end, size_t depth,
+uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t depth,
                         Array<Node>& out, Stats& stats) const {
   stats.depth = std::max(stats.depth, depth);
   const uint32_t nodeIndex = uint32_t(out.size());
@@ -74,21 +87,27 @@ uint32_t BvhTree::build(Array<Item>& items, size_t begin, size_t end, size_t dep
   };
   if (n == 1) return makeLeaf();
 
-  auto tests = [&](size_t items) { return float((items + options_.packet - 1) / options_.packet); };
+  // A shift, not a division: this runs 90 times a node.
+  const int shift = std::countr_zero(options_.packet);
+  auto tests = [&](size_t items) {
+    return float(uint32_t((items + options_.packet - 1) >> shift));
+  };
   // Binned SAH over the centroid bounds on every axis.
   int bestAxis = -1, bestSplit = 0;
   float bestCost = kInfinity;
   const Vec3 extent = centroids.hi - centroids.lo;
   // One pass over the items bins them on all three axes (the items are the memory traffic).
+  // A small node gets a bin per item: more would mostly sweep empty bins.
+  const int bins = int(std::min<size_t>(kBins, n));
   std::array<std::array<Bounds3, kBins>, 3> binBounds;
   std::array<std::array<size_t, kBins>, 3> binCount{};
   Vec3 scale;
-  for (int axis = 0; axis < 3; ++axis) scale[axis] = extent[axis] > 0 ? kBins / extent[axis] : 0;
+  for (int axis = 0; axis < 3; ++axis)
+    scale[axis] = extent[axis] > 0 ? float(bins) / extent[axis] : 0;
   for (size_t i = begin; i < end; ++i) {
     const Item& it = items[i];
     for (int axis = 0; axis < 3; ++axis) {
-      const int b =
-          std::min(kBins - 1, int((it.centroid[axis] - centroids.lo[axis]) * scale[axis]));
+      const int b = std::min(bins - 1, int((it.centroid[axis] - centroids.lo[axis]) * scale[axis]));
       binBounds[axis][b] = merge(binBounds[axis][b], it.bounds);
       ++binCount[axis][b];
     }
@@ -98,14 +117,14 @@ uint32_t BvhTree::build(Array<Item>& items, size_t begin, size_t end, size_t dep
     std::array<float, kBins - 1> leftCost;
     Bounds3 acc;
     size_t count = 0;
-    for (int b = 0; b < kBins - 1; ++b) {
+    for (int b = 0; b < bins - 1; ++b) {
       acc = merge(acc, binBounds[axis][b]);
       count += binCount[axis][b];
       leftCost[b] = area(acc) * tests(count);
     }
     acc = {};
     count = 0;
-    for (int b = kBins - 1; b > 0; --b) {
+    for (int b = bins - 1; b > 0; --b) {
       acc = merge(acc, binBounds[axis][b]);
       count += binCount[axis][b];
       const float cost = leftCost[b - 1] + area(acc) * tests(count);
@@ -125,8 +144,8 @@ uint32_t BvhTree::build(Array<Item>& items, size_t begin, size_t end, size_t dep
     const float splitCost = kTraversalCost + bestCost / std::max(area(bounds), 1e-30f);
     if (n <= options_.maxLeaf && tests(n) <= splitCost) return makeLeaf();
     auto it = std::partition(items.begin() + begin, items.begin() + end, [&](const Item& item) {
-      return std::min(kBins - 1, int((item.centroid[bestAxis] - centroids.lo[bestAxis]) *
-                                     scale[bestAxis])) < bestSplit;
+      return std::min(bins - 1, int((item.centroid[bestAxis] - centroids.lo[bestAxis]) *
+                                    scale[bestAxis])) < bestSplit;
     });
     mid = size_t(it - items.begin());
   }

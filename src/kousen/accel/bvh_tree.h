@@ -30,7 +30,7 @@ class BvhTree {
   struct Options {
     size_t maxLeaf = 8;
     // Items are tested this many at a time (SIMD packets): the SAH then counts a leaf of n
-    // items as ⌈n / packet⌉ tests, and prefers leaves that fill their packets.
+    // items as ⌈n / packet⌉ tests, and prefers leaves that fill their packets. A power of two.
     size_t packet = 1;
   };
 
@@ -57,7 +57,7 @@ class BvhTree {
 
  private:
   struct Item;
-  uint32_t build(Array<Item>& items, size_t begin, size_t end, size_t depth, Array<Node>& out,
+  uint32_t build(std::span<Item> items, size_t begin, size_t end, size_t depth, Array<Node>& out,
                  Stats& stats) const;
 
   Array<Node> nodes_;
