@@ -362,6 +362,50 @@ TEST(MeshShape, ParallelBuildAnswersLikeTheSequentialOne) {
   EXPECT_GT(hits, 5000);
 }
 
+// Rays starting 1e-4 to 1e-2 from a triangle a thousand units from the origin: the float plane
+// equation would get t only to about 1e-3 of itself there (the rounding of products of
+// coordinate-sized terms); the closest hit's t is that of a double computation to within a
+// float's rounding.
+TEST(MeshShape, ClosestHitDistanceIsExactToFloatRounding) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0, 1), s(-1, 1);
+  std::normal_distribution<float> g;
+  auto mesh = std::make_shared<TriangleMesh>();
+  std::vector<Ray> rays;
+  for (uint32_t i = 0; i < 2000; ++i) {
+    // Triangles on a 3-unit grid, so that each ray can only reach its own.
+    const Vec3 corner = Vec3{1000} + Vec3{float(i % 10), float(i / 10 % 10), float(i / 100)} * 3;
+    Vec3 v[3];
+    for (Vec3& p : v) mesh->positions.push_back(p = corner + Vec3{u(rng), u(rng), u(rng)});
+    for (int k = 0; k < 3; ++k) mesh->indices.push_back(3 * i + k);
+    float a = u(rng), b = u(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    const Vec3 q = v[0] + (v[1] - v[0]) * a + (v[2] - v[0]) * b;
+    const Vec3 d = normalize(Vec3{g(rng), g(rng), g(rng)});
+    rays.push_back({q - d * std::pow(10.0f, -4 + 2 * u(rng)), d});
+  }
+  const MeshShape shape(mesh);
+  int hits = 0;
+  for (const Ray& ray : rays) {
+    const auto hit = shape.intersect(ray);
+    if (!hit) continue;  // the point fell within rounding of an edge
+    ++hits;
+    double e1[3], e2[3], c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double v0 = mesh->positions[mesh->indices[3 * hit->index]][a];
+      e1[a] = mesh->positions[mesh->indices[3 * hit->index + 1]][a] - v0;
+      e2[a] = mesh->positions[mesh->indices[3 * hit->index + 2]][a] - v0;
+      c[a] = v0 - ray.o[a];
+    }
+    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                         e1[0] * e2[1] - e1[1] * e2[0]};
+    const double t = (n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) /
+                     (n[0] * ray.d.x + n[1] * ray.d.y + n[2] * ray.d.z);
+    ASSERT_NEAR(hit->t, t, 2e-7 * t) << "triangle " << hit->index;
+  }
+  EXPECT_GT(hits, 1900);
+}
+
 TEST(BvhTree, PacketSizeMustBeAPowerOfTwo) {
   const std::vector<Bounds3> boxes(3, Bounds3{Vec3{0}, Vec3{1}});
   EXPECT_THROW(BvhTree(boxes, {.maxLeaf = 8, .packet = 3}), std::invalid_argument);

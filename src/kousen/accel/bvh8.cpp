@@ -211,6 +211,23 @@ struct Lanes {
   return {tPlane, e[1], e[2], det, valid};
 }
 
+// The closest hit's t once more, in double: the float plane equation above can be off by a
+// few ulps of the vertices' coordinates, which for a ray starting 1e-4 from a surface is 1e-4
+// of t. Computed once a ray. `t` (the float answer, in (0, tMax)) stands if rounding the exact
+// value would leave that interval.
+float exactDistance(const Bvh8::Packet& p, int lane, const Ray& ray, float t) {
+  double e1[3], e2[3], c[3];
+  for (int a = 0; a < 3; ++a) {
+    const double v0 = p.p[0][a][lane];
+    e1[a] = p.p[1][a][lane] - v0, e2[a] = p.p[2][a][lane] - v0, c[a] = v0 - ray.o[a];
+  }
+  const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+  const float exact = float((n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) /
+                            (n[0] * ray.d.x + n[1] * ray.d.y + n[2] * ray.d.z));
+  return exact > 0 && exact < ray.tMax ? exact : t;
+}
+
 // Seven entries a level at most, in a tree at most 100 levels deep (bvh_tree.cpp bounds the
 // depth of the binary tree, and collapsing never deepens it).
 constexpr int kStackSize = 7 * 100 + 1;
@@ -325,7 +342,8 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   // The closest hit so far, in scalars (an optional rebuilt at every hit costs store-forwarding
   // stalls on return): a hit was found when tMax has come down.
   float bestE1 = 0, bestE2 = 0, bestDet = 1;
-  uint32_t bestIndex = 0;
+  const Packet* bestPacket = nullptr;
+  int bestLane = 0;
   struct Entry {
     int32_t ref;
     float t;
@@ -377,7 +395,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
           if (l.t[lane] < tMax) {
             tMax = l.t[lane];
             bestE1 = l.e1[lane], bestE2 = l.e2[lane], bestDet = l.det[lane];
-            bestIndex = p[k].index[lane];
+            bestPacket = p + k, bestLane = lane;
           }
         }
       }
@@ -386,7 +404,8 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
     do {
       if (top == 0) {
         if (!(tMax < ray.tMax)) return std::nullopt;
-        return ShapeHit{tMax, bestE1 / bestDet, bestE2 / bestDet, bestIndex};
+        return ShapeHit{exactDistance(*bestPacket, bestLane, ray, tMax), bestE1 / bestDet,
+                        bestE2 / bestDet, bestPacket->index[bestLane]};
       }
       --top;
     } while (stack[top].t > tMax);
