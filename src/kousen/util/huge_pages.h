@@ -2,11 +2,12 @@
 // An allocator for the large arrays of a BVH build. Every first touch of a 4 KiB page is a page
 // fault, and on virtual machines a fault costs microseconds: building over a million triangles
 // touched about 150 MB and spent most of its time faulting. Blocks of 2 MiB and more are
-// aligned to 2 MiB and marked for transparent huge pages (madvise), so a fault maps 2 MiB at a
-// time where the kernel allows it (Linux's "madvise" and "always" THP modes); elsewhere it is
+// mapped 2 MiB-aligned and marked for transparent huge pages (madvise), so a fault maps 2 MiB at
+// a time where the kernel allows it (Linux's "madvise" and "always" THP modes); elsewhere it is
 // plain memory.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <utility>
@@ -37,14 +38,34 @@ struct HugePageAllocator {
       throw std::bad_alloc();
     }
     const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    // Mapped directly (and unmapped on release): the C library keeps freed blocks of this size
+    // for reuse, so a process that builds several trees in turn would keep them all resident.
+    void* mapped = mmap(nullptr, rounded + kHugePage, PROT_READ | PROT_WRITE,
+                        MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mapped == MAP_FAILED) throw std::bad_alloc();
+    char* const start = static_cast<char*>(mapped);
+    char* const p =
+        start + (kHugePage - reinterpret_cast<uintptr_t>(start) % kHugePage) % kHugePage;
+    if (p > start) munmap(start, size_t(p - start));
+    if (p + rounded < start + rounded + kHugePage)
+      munmap(p + rounded, size_t(start + rounded + kHugePage - (p + rounded)));
+    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: a refusal leaves ordinary pages
+#else
     void* p = std::aligned_alloc(kHugePage, rounded);
     if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    madvise(p, rounded, MADV_HUGEPAGE);  // advice only: a refusal leaves ordinary pages
 #endif
-    return static_cast<T*>(p);
+    return reinterpret_cast<T*>(p);
   }
-  void deallocate(T* p, size_t) { std::free(p); }
+  void deallocate(T* p, size_t n) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    if (n * sizeof(T) >= kHugePage) {
+      munmap(p, (n * sizeof(T) + kHugePage - 1) / kHugePage * kHugePage);
+      return;
+    }
+#endif
+    std::free(p);
+  }
   // Elements made without a value are default-initialized, not zeroed: for plain types the
   // vector then leaves the memory untouched, so a parallel fill makes the first touch (and
   // takes the page faults) on every worker instead of a serial memset.

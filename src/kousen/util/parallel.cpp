@@ -33,11 +33,17 @@ void parallelFor(size_t n, size_t grain, int threads,
   worker();
   for (std::thread& t : pool) t.join();
 #else
-  tbb::task_arena arena(workerCount(threads));
-  arena.execute([&] {
+  auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, grain),
                       [&](const tbb::blocked_range<size_t>& r) { body(r.begin(), r.end()); });
-  });
+  };
+  // 0 means the workers of the arena we are in (all of them, unless inside withWorkers): an
+  // arena of its own would ignore withWorkers' limit, and creating one and moving workers into
+  // it costs more than a small loop.
+  if (threads <= 0)
+    run();
+  else
+    tbb::task_arena(threads).execute(run);
 #endif
 }
 

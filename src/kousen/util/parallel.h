@@ -6,9 +6,9 @@
 namespace kousen {
 
 // Runs body(begin, end) over [0, n) in chunks of `grain`, handed out dynamically to `threads`
-// workers (0: one per hardware thread). oneTBB does the scheduling; in ThreadSanitizer builds
-// plain std::threads do (Debian's libtbb is not instrumented, so TSan would report TBB's own
-// synchronisation as races and hide ours).
+// workers (0: those of the enclosing withWorkers, or one per hardware thread outside one).
+// oneTBB does the scheduling; in ThreadSanitizer builds plain std::threads do (Debian's libtbb
+// is not instrumented, so TSan would report TBB's own synchronisation as races and hide ours).
 void parallelFor(size_t n, size_t grain, int threads,
                  const std::function<void(size_t begin, size_t end)>& body);
 
