@@ -18,11 +18,12 @@ def agree(kf, ki, ef, ei, i):
 
 if sys.argv[1] == "--table":
     rows = [json.loads(l) for l in open(sys.argv[2])]
-    print("| mesh | triangles | rays | threads | Kousen Mrays/s | Embree Mrays/s | ratio | build ms (K / E) | BVH bytes/tri (K / E) | peak RSS MB (K / E) | disagree |")
+    print("| mesh | triangles | rays | threads | Kousen Mrays/s | Embree Mrays/s | ratio | build ms, median (first) K / E | BVH bytes/tri (K / E) | peak RSS MB (K / E) | disagree |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['mesh']} | {r['triangles']} | {r['kind']} | {r['threads']} | {r['k_mrays']:.2f} | {r['e_mrays']:.2f} | "
-              f"**{r['k_mrays'] / r['e_mrays']:.2f}** | {r['k_build']:.0f} / {r['e_build']:.0f} | "
+              f"**{r['k_mrays'] / r['e_mrays']:.2f}** | {r['k_build']:.0f} ({r['k_build_first']:.0f}) / "
+              f"{r['e_build']:.0f} ({r['e_build_first']:.0f}) | "
               f"{r['k_bytes'] / r['triangles']:.0f} / {r['e_bytes'] / r['triangles']:.0f} | "
               f"{r['k_rss']:.0f} / {r['e_rss']:.0f} | {r['disagree']} of {r['rays']} |")
     two = [r for r in rows if r["threads"] == 2]
@@ -31,7 +32,9 @@ if sys.argv[1] == "--table":
     print()
     print(f"2 threads: closest-hit ratio min {min(closest):.2f}, median {statistics.median(closest):.2f}; "
           f"shadow ratio min {min(shadow):.2f}, median {statistics.median(shadow):.2f}; "
-          f"build ratio max {max(r['k_build'] / r['e_build'] for r in two):.2f}; "
+          f"build ratio max {max(r['k_build'] / r['e_build'] for r in two):.2f} "
+          f"(median {statistics.median(r['k_build'] / r['e_build'] for r in two):.2f}; first builds: "
+          f"max {max(r['k_build_first'] / r['e_build_first'] for r in two):.2f}); "
           f"BVH bytes ratio max {max(r['k_bytes'] / r['e_bytes'] for r in two):.2f}; "
           f"worst disagreement {max(r['disagree'] / r['rays'] for r in two):.2e}")
     sys.exit(0)
@@ -44,5 +47,7 @@ disagree = sum(1 for i in range(n) if not agree(kf, ki, ef, ei, i))
 rss = lambda p: int(open(p).read().split()[-1]) / 1024
 print(json.dumps({"mesh": mesh, "kind": kind, "threads": k["threads"], "triangles": k["triangles"],
                   "rays": n, "k_mrays": k["mrays_per_s"], "e_mrays": e["mrays_per_s"],
-                  "k_build": k["build_ms"], "e_build": e["build_ms"], "k_bytes": k["bvh_bytes"],
+                  "k_build": k["build_ms"], "e_build": e["build_ms"],
+                  "k_build_first": k["build_first_ms"], "e_build_first": e["build_first_ms"],
+                  "k_bytes": k["bvh_bytes"],
                   "e_bytes": e["bvh_bytes"], "k_rss": rss(kr), "e_rss": rss(er), "disagree": disagree}))

@@ -406,6 +406,22 @@ TEST(MeshShape, ClosestHitDistanceIsExactToFloatRounding) {
   EXPECT_GT(hits, 1900);
 }
 
+// Centroids spread over a subnormal range: bins / extent overflows to infinity, which once
+// turned centroids into NaN bin numbers (and a write far outside the bins). Such an axis counts
+// as flat; the tree still holds every box once.
+TEST(BvhTree, SubnormalCentroidExtentsBuild) {
+  std::vector<Bounds3> boxes;
+  for (int i = 0; i < 40; ++i) {
+    const float x = float(i) * 1e-44f;  // subnormal steps
+    boxes.push_back({Vec3{x, 0, float(i % 3)}, Vec3{x, 1, float(i % 3) + 1}});
+  }
+  const BvhTree tree(boxes, {.maxLeaf = 4, .packet = 4});
+  std::vector<int> seen(boxes.size());
+  for (const BvhTree::Node& n : tree.nodes())
+    for (uint32_t k = n.offset; n.count && k < n.offset + n.count; ++k) ++seen[tree.order()[k]];
+  for (size_t k = 0; k < boxes.size(); ++k) EXPECT_EQ(seen[k], 1) << "box " << k;
+}
+
 TEST(BvhTree, PacketSizeMustBeAPowerOfTwo) {
   const std::vector<Bounds3> boxes(3, Bounds3{Vec3{0}, Vec3{1}});
   EXPECT_THROW(BvhTree(boxes, {.maxLeaf = 8, .packet = 3}), std::invalid_argument);

@@ -27,11 +27,11 @@ int runTrace(const TraceOptions& o) {
     const std::vector<RayRecord> rays = readRays(o.rays);
     const int threads = workerCount(o.threads);
     // The build uses the same workers as the trace: the two are compared with Embree's at the
-    // same thread count. Each build but the first starts from memory the process has touched
-    // before, so the first is reported too.
+    // same thread count. The first build also pays for starting the workers and for the
+    // smaller allocations' first use, so it is reported on its own as well as in the median.
     std::optional<MeshShape> built;
     std::vector<double> buildTimes;
-    for (int rep = 0; rep < o.buildReps; ++rep) {
+    for (int rep = 0; rep < std::max(1, o.buildReps); ++rep) {
       built.reset();
       const auto start = std::chrono::steady_clock::now();
       withWorkers(threads, [&] { built.emplace(file.mesh); });

@@ -28,7 +28,6 @@ using V4 = Bvh8::V4;
 using M4 = Bvh8::M4;
 
 inline V8 splat8(float v) { return V8{v, v, v, v, v, v, v, v}; }
-inline V4 splat4(float v) { return V4{v, v, v, v}; }
 
 inline int bits(const M8& m) {
 #ifdef __AVX__
@@ -47,9 +46,6 @@ inline int bits(M4 m) {
   return (m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8);
 #endif
 }
-
-inline V4 vabs(V4 v) { return V4(M4(v) & M4{INT_MAX, INT_MAX, INT_MAX, INT_MAX}); }
-inline V4 vmax(V4 a, V4 b) { return a > b ? a : b; }
 
 // a·b − c, rounded once where FMA exists.
 inline V8 multiplySubtract(const V8& a, const V8& b, const V8& c) {

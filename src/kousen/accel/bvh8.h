@@ -15,6 +15,7 @@
 
 #include "kousen/accel/bvh_tree.h"
 #include "kousen/geometry/triangle.h"
+#include "kousen/math/lanes4.h"
 
 namespace kousen {
 
@@ -33,8 +34,8 @@ class Bvh8 {
 
   typedef float V8 __attribute__((vector_size(32)));
   typedef int32_t M8 __attribute__((vector_size(32)));
-  typedef float V4 __attribute__((vector_size(16)));
-  typedef int32_t M4 __attribute__((vector_size(16)));
+  using V4 = Float4;
+  using M4 = Int4;
 
   // A child reference: an inner node's index (≥ 0), or a leaf as ~(first packet · 16 + packets).
   struct alignas(32) Node {

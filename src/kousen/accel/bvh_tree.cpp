@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
+#include "kousen/math/lanes4.h"
 #include "kousen/util/parallel.h"
 
 namespace kousen {
@@ -27,21 +29,10 @@ float area(const Bounds3& b) {
   return 2 * (d.x * d.y + d.y * d.z + d.z * d.x);
 }
 
-// The passes over the items (bounds, binning) take x, y, z as one four-lane vector (the fourth
-// lane 0): a box merge is then two operations instead of six.
-typedef float F4 __attribute__((vector_size(16)));
-typedef int32_t I4 __attribute__((vector_size(16)));
-
-F4 splat(float v) { return F4{v, v, v, v}; }
-F4 lanes(const Vec3& v) { return F4{v.x, v.y, v.z, 0}; }
-F4 vmin(F4 a, F4 b) { return a < b ? a : b; }
-F4 vmax(F4 a, F4 b) { return a > b ? a : b; }
-Vec3 xyz(const F4& v) { return {v[0], v[1], v[2]}; }
-
 // area() of the box lo..hi, in the same arithmetic (the SAH sees the same numbers).
-float area(const F4& lo, const F4& hi) {
+float area(const Float4& lo, const Float4& hi) {
   if (lo[0] > hi[0]) return 0;
-  const F4 d = hi - lo;
+  const Float4 d = hi - lo;
   return 2 * (d[0] * d[1] + d[1] * d[2] + d[2] * d[0]);
 }
 
@@ -89,11 +80,13 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   stats.depth = std::max(stats.depth, depth);
   const uint32_t nodeIndex = uint32_t(out.size());
   out.push_back({});
-  F4 lo = splat(kInfinity), hi = splat(-kInfinity), cLo = lo, cHi = hi;
+  // The passes over the items (bounds, binning) take x, y, z as one four-lane vector: a box
+  // merge is then two operations instead of six.
+  Float4 lo = splat4(kInfinity), hi = splat4(-kInfinity), cLo = lo, cHi = hi;
   for (size_t i = begin; i < end; ++i) {
     const Item& it = items[i];
     lo = vmin(lo, lanes(it.bounds.lo)), hi = vmax(hi, lanes(it.bounds.hi));
-    const F4 c = lanes(it.centroid);
+    const Float4 c = lanes(it.centroid);
     cLo = vmin(cLo, c), cHi = vmax(cHi, c);
   }
   const Bounds3 bounds{xyz(lo), xyz(hi)}, centroids{xyz(cLo), xyz(cHi)};
@@ -120,21 +113,25 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   const int bins = int(std::min<size_t>(kBins, n));
   // Two sets of bins, for even and odd items, merged before the sweep: neighbouring items mostly
   // fall in the same bin, and one set would make each update wait for the one before.
-  F4 binLo[2][3][kBins], binHi[2][3][kBins];
+  Float4 binLo[2][3][kBins], binHi[2][3][kBins];
   uint32_t binCount[2][3][kBins] = {};
   for (int set = 0; set < 2; ++set)
     for (int axis = 0; axis < 3; ++axis)
       for (int b = 0; b < bins; ++b)
-        binLo[set][axis][b] = splat(kInfinity), binHi[set][axis][b] = splat(-kInfinity);
+        binLo[set][axis][b] = splat4(kInfinity), binHi[set][axis][b] = splat4(-kInfinity);
   Vec3 scale;
-  for (int axis = 0; axis < 3; ++axis)
-    scale[axis] = extent[axis] > 0 ? float(bins) / extent[axis] : 0;
-  const F4 origin = lanes(centroids.lo), scale4 = lanes(scale);
-  const I4 lastBin{bins - 1, bins - 1, bins - 1, bins - 1};
+  // An extent so small (subnormal) that bins / extent overflows counts as flat: an infinite
+  // scale would turn centroids into NaN bin numbers.
+  for (int axis = 0; axis < 3; ++axis) {
+    const float s = extent[axis] > 0 ? float(bins) / extent[axis] : 0;
+    scale[axis] = std::isfinite(s) ? s : 0;
+  }
+  const Float4 origin = lanes(centroids.lo), scale4 = lanes(scale);
+  const Int4 lastBin{bins - 1, bins - 1, bins - 1, bins - 1};
   auto binOne = [&](const Item& it, int set) {
-    const F4 itemLo = lanes(it.bounds.lo), itemHi = lanes(it.bounds.hi);
-    const I4 raw = __builtin_convertvector((lanes(it.centroid) - origin) * scale4, I4);
-    const I4 bin = raw < lastBin ? raw : lastBin;
+    const Float4 itemLo = lanes(it.bounds.lo), itemHi = lanes(it.bounds.hi);
+    const Int4 raw = __builtin_convertvector((lanes(it.centroid) - origin) * scale4, Int4);
+    const Int4 bin = raw < lastBin ? raw : lastBin;
     for (int axis = 0; axis < 3; ++axis) {
       const int b = bin[axis];
       binLo[set][axis][b] = vmin(binLo[set][axis][b], itemLo);
@@ -146,8 +143,8 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   for (; i + 1 < end; i += 2) binOne(items[i], 0), binOne(items[i + 1], 1);
   if (i < end) binOne(items[i], 0);
   for (int axis = 0; axis < 3; ++axis) {
-    if (!(extent[axis] > 0)) continue;
-    F4 mergedLo[kBins], mergedHi[kBins];
+    if (!(scale[axis] > 0)) continue;
+    Float4 mergedLo[kBins], mergedHi[kBins];
     uint32_t mergedCount[kBins];
     for (int b = 0; b < bins; ++b) {
       mergedLo[b] = vmin(binLo[0][axis][b], binLo[1][axis][b]);
@@ -155,14 +152,14 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
       mergedCount[b] = binCount[0][axis][b] + binCount[1][axis][b];
     }
     std::array<float, kBins - 1> leftCost;
-    F4 accLo = splat(kInfinity), accHi = splat(-kInfinity);
+    Float4 accLo = splat4(kInfinity), accHi = splat4(-kInfinity);
     size_t count = 0;
     for (int b = 0; b < bins - 1; ++b) {
       accLo = vmin(accLo, mergedLo[b]), accHi = vmax(accHi, mergedHi[b]);
       count += mergedCount[b];
       leftCost[b] = area(accLo, accHi) * tests(count);
     }
-    accLo = splat(kInfinity), accHi = splat(-kInfinity);
+    accLo = splat4(kInfinity), accHi = splat4(-kInfinity);
     count = 0;
     for (int b = bins - 1; b > 0; --b) {
       accLo = vmin(accLo, mergedLo[b]), accHi = vmax(accHi, mergedHi[b]);

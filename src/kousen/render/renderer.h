@@ -15,7 +15,7 @@ namespace kousen {
 struct RenderJob {
   int width, height, spp;
   uint64_t seed = 0;
-  int threads = 0;  // 0: all hardware threads
+  int threads = 0;  // 0: all workers of the current arena (every hardware thread at top level)
   PixelFilter filter = {};
   bool motionBlur = false;  // give each camera ray a random time in the shutter, [0, 1)
   // Progressive rendering: > 0 stops after the first pass that ends past this many seconds.
