@@ -362,6 +362,21 @@ TEST(MeshShape, ParallelBuildAnswersLikeTheSequentialOne) {
   EXPECT_GT(hits, 5000);
 }
 
+// The distance along the ray to the plane of a mesh triangle, in double.
+double planeDistance(const TriangleMesh& mesh, uint32_t triangle, const Ray& ray) {
+  double e1[3], e2[3], c[3];
+  for (int a = 0; a < 3; ++a) {
+    const double v0 = mesh.positions[mesh.indices[3 * triangle]][a];
+    e1[a] = mesh.positions[mesh.indices[3 * triangle + 1]][a] - v0;
+    e2[a] = mesh.positions[mesh.indices[3 * triangle + 2]][a] - v0;
+    c[a] = v0 - ray.o[a];
+  }
+  const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                       e1[0] * e2[1] - e1[1] * e2[0]};
+  return (n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) /
+         (n[0] * ray.d.x + n[1] * ray.d.y + n[2] * ray.d.z);
+}
+
 // Rays starting 1e-4 to 1e-2 from a triangle a thousand units from the origin: the float plane
 // equation would get t only to about 1e-3 of itself there (the rounding of products of
 // coordinate-sized terms); the closest hit's t is that of a double computation to within a
@@ -390,17 +405,7 @@ TEST(MeshShape, ClosestHitDistanceIsExactToFloatRounding) {
     const auto hit = shape.intersect(ray);
     if (!hit) continue;  // the point fell within rounding of an edge
     ++hits;
-    double e1[3], e2[3], c[3];
-    for (int a = 0; a < 3; ++a) {
-      const double v0 = mesh->positions[mesh->indices[3 * hit->index]][a];
-      e1[a] = mesh->positions[mesh->indices[3 * hit->index + 1]][a] - v0;
-      e2[a] = mesh->positions[mesh->indices[3 * hit->index + 2]][a] - v0;
-      c[a] = v0 - ray.o[a];
-    }
-    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                         e1[0] * e2[1] - e1[1] * e2[0]};
-    const double t = (n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) /
-                     (n[0] * ray.d.x + n[1] * ray.d.y + n[2] * ray.d.z);
+    const double t = planeDistance(*mesh, hit->index, ray);
     ASSERT_NEAR(hit->t, t, 2e-7 * t) << "triangle " << hit->index;
   }
   EXPECT_GT(hits, 1900);
@@ -420,6 +425,39 @@ TEST(BvhTree, SubnormalCentroidExtentsBuild) {
   for (const BvhTree::Node& n : tree.nodes())
     for (uint32_t k = n.offset; n.count && k < n.offset + n.count; ++k) ++seen[tree.order()[k]];
   for (size_t k = 0; k < boxes.size(); ++k) EXPECT_EQ(seen[k], 1) << "box " << k;
+}
+
+// Long slivers (12 units by 0.013, as in the dining room's mouldings) and rays starting 1e-3 to
+// 5e-2 from a point well inside them: every ray hits, at the double-precision t. The sheared
+// form's self-intersection bound (pbrt's) grows with the vertices' extent over the projected
+// area and exceeded t for a quarter of these rays, which then went through.
+TEST(MeshShape, RaysStartingNearLongSliversHitThem) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(0, 1);
+  std::normal_distribution<float> g;
+  int hits = 0, occluded = 0;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 a{-6 + u(rng), -1.17f + u(rng), -4.5f + u(rng)};
+    const Vec3 along = normalize(Vec3{g(rng), g(rng), g(rng)}) * 12.0f;
+    const Vec3 across = normalize(cross(along, Vec3{g(rng), g(rng), g(rng)})) * 0.013f;
+    auto mesh = std::make_shared<TriangleMesh>();
+    mesh->positions = {a, a + along, a + along + across};
+    mesh->indices = {0, 1, 2};
+    const MeshShape shape(mesh);
+    // A point with barycentrics (0.3, 0.4, 0.3), and a ray towards it from 1e-3..5e-2 away.
+    const Vec3 q = a * 0.3f + (a + along) * 0.4f + (a + along + across) * 0.3f;
+    const Vec3 d = normalize(Vec3{g(rng), g(rng), g(rng)});
+    const Ray ray{q - d * (0.001f + 0.049f * u(rng)), d};
+    occluded += shape.occluded(ray);
+    const auto hit = shape.intersect(ray);
+    if (!hit) continue;
+    ++hits;
+    const double t = planeDistance(*mesh, 0, ray);
+    EXPECT_NEAR(hit->t, t, 2e-7 * t) << "ray " << i;
+  }
+  EXPECT_EQ(hits, n);
+  EXPECT_EQ(occluded, n);
 }
 
 TEST(BvhTree, PacketSizeMustBeAPowerOfTwo) {

@@ -137,6 +137,32 @@ struct Lanes {
   int valid;
 };
 
+// The t of a lane's plane in double, if it is positive beyond the double computation's
+// rounding (the same bounds as the float ones, with double's epsilon), else 0.
+float positiveDistance(const Bvh8::Packet& p, int lane, const ShearedRay& r) {
+  const int axis[3] = {r.kx, r.ky, r.kz};
+  const double o[3] = {r.ox[0], r.oy[0], r.oz[0]}, d[3] = {r.dx[0], r.dy[0], r.dz[0]};
+  double e1[3], e2[3], c[3];
+  for (int a = 0; a < 3; ++a) {
+    const double v0 = p.p[0][axis[a]][lane];
+    e1[a] = p.p[1][axis[a]][lane] - v0, e2[a] = p.p[2][axis[a]][lane] - v0, c[a] = v0 - o[a];
+  }
+  double n[3], bound[3];
+  for (int a = 0; a < 3; ++a) {
+    const int i = (a + 1) % 3, j = (a + 2) % 3;
+    n[a] = e1[i] * e2[j] - e1[j] * e2[i];
+    bound[a] = std::abs(e1[i] * e2[j]) + std::abs(e1[j] * e2[i]);
+  }
+  double num = 0, den = 0, numError = 0, denError = 0;
+  for (int a = 0; a < 3; ++a) {
+    num += n[a] * c[a], den += n[a] * d[a];
+    numError += bound[a] * std::abs(c[a]), denError += bound[a] * std::abs(d[a]);
+  }
+  constexpr double kGamma = 20 * 0x1p-53;  // γ(10) in double, with room
+  if (!(std::abs(num) > kGamma * numError && std::abs(den) > kGamma * denError)) return 0;
+  return num / den > 0 ? float(num / den) : 0;
+}
+
 // Four triangles against the ray, lane by lane; `valid` has a bit for each hit in (0, tMax).
 [[gnu::always_inline]] inline Lanes intersectPacket(const Bvh8::Packet& p, const ShearedRay& r,
                                                     float tMax) {
@@ -167,44 +193,44 @@ struct Lanes {
     if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
   }
   const V4 det = e[0] + e[1] + e[2];
-  const V4 z[3] = {r.sz * dz[0], r.sz * dz[1], r.sz * dz[2]};
-  const V4 T = e[0] * z[0] + e[1] * z[1] + e[2] * z[2];
-  // t = T / det in (0, tMax) without dividing: compare with det's sign taken off both.
-  const M4 sign = M4(det) & M4{INT_MIN, INT_MIN, INT_MIN, INT_MIN};
-  const V4 tScaled = V4(M4(T) ^ sign), absDet = V4(M4(det) ^ sign);
-  valid &= bits((det != 0) & (tScaled > 0) & (tScaled < splat4(tMax) * absDet));
-  if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
-  // A t within the rounding error of the computation is the ray's own surface (the bound of
-  // Pharr, Jakob & Humphreys, pbrt 3rd ed., 3.9.6, with the shear's z unscaled in the x and y
-  // terms: pbrt's form assumes |d| ≈ 1, and a ray moved into a scaled instance is not).
-  const V4 maxX = vmax(vmax(vabs(x[0]), vabs(x[1])), vabs(x[2]));
-  const V4 maxY = vmax(vmax(vabs(y[0]), vabs(y[1])), vabs(y[2]));
-  const V4 maxDz = vmax(vmax(vabs(dz[0]), vabs(dz[1])), vabs(dz[2]));
-  const V4 maxZ = maxDz * vabs(r.sz);
-  const V4 maxE = vmax(vmax(vabs(e[0]), vabs(e[1])), vabs(e[2]));
-  const V4 deltaX = splat4(gamma(5)) * (maxX + maxDz), deltaY = splat4(gamma(5)) * (maxY + maxDz);
-  const V4 deltaZ = splat4(gamma(3)) * maxZ;
-  const V4 deltaE = splat4(2) * (splat4(gamma(2)) * maxX * maxY + deltaY * maxX + deltaX * maxY);
-  // t > δt with both sides multiplied by |det|, which takes the division out.
-  const V4 deltaTScaled =
-      splat4(3) * (splat4(gamma(3)) * maxE * maxZ + deltaE * maxZ + deltaZ * maxE);
-  valid &= bits(tScaled > deltaTScaled);
-  if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
-  // The hit's t again, as (p0 − o)·N / (d·N) with N = (p1 − p0) × (p2 − p0). The sum of edge
-  // functions times sheared depths above rounds relative to the vertices' depths, which can be
-  // a thousand times t for a ray starting near a large triangle; this rounds relative to the
-  // distance to the plane (and is nearly exact for an axis-aligned one).
+  // t from the plane: (p0 − o)·N / (d·N) with N = (p1 − p0) × (p2 − p0). This rounds relative
+  // to the distance to the plane; t from the sheared depths would round relative to the
+  // vertices' depths, a thousand times t for a ray starting near a large triangle.
   const V4 e1[3] = {p.p[1][r.kx] - p.p[0][r.kx], p.p[1][r.ky] - p.p[0][r.ky],
                     p.p[1][r.kz] - p.p[0][r.kz]};
   const V4 e2[3] = {p.p[2][r.kx] - p.p[0][r.kx], p.p[2][r.ky] - p.p[0][r.ky],
                     p.p[2][r.kz] - p.p[0][r.kz]};
-  const V4 n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                   e1[0] * e2[1] - e1[1] * e2[0]};
+  const V4 products[6] = {e1[1] * e2[2], e1[2] * e2[1], e1[2] * e2[0],
+                          e1[0] * e2[2], e1[0] * e2[1], e1[1] * e2[0]};
+  const V4 n[3] = {products[0] - products[1], products[2] - products[3], products[4] - products[5]};
   const V4 c[3] = {p.p[0][r.kx] - r.ox, p.p[0][r.ky] - r.oy, dz[0]};
-  const V4 tPlane =
-      (n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) / (n[0] * r.dx + n[1] * r.dy + n[2] * r.dz);
-  valid &= bits((tPlane > 0) & (tPlane < splat4(tMax)));
-  return {tPlane, e[1], e[2], det, valid};
+  const V4 num = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+  const V4 den = n[0] * r.dx + n[1] * r.dy + n[2] * r.dz;
+  // The ray's own surface (or one behind it) is rejected by a bound on the rounding rather
+  // than a margin: counting every input rounding and operation, num and den are within
+  // γ(10)·Σ N_a|c_a| and γ(10)·Σ N_a|d_a| of their exact values, N_a bounding |n_a| (the sum
+  // of its two products' magnitudes). Both beyond their bounds with the same sign: the exact t
+  // is positive. Lanes the float bounds cannot decide (a ray starting on or very near the
+  // triangle, or a long sliver, where N_a ≫ |n_a|) are decided in double. Unlike the sheared
+  // form's bound (pbrt's), this never drops a real hit at a t well above the rounding.
+  valid &= bits(det != 0);
+  if (!valid) return {V4{}, V4{}, V4{}, V4{}, 0};
+  const V4 bound[3] = {vabs(products[0]) + vabs(products[1]), vabs(products[2]) + vabs(products[3]),
+                       vabs(products[4]) + vabs(products[5])};
+  const V4 numError =
+      splat4(gamma(10)) * (bound[0] * vabs(c[0]) + bound[1] * vabs(c[1]) + bound[2] * vabs(c[2]));
+  const V4 denError =
+      splat4(gamma(10)) * (bound[0] * vabs(r.dx) + bound[1] * vabs(r.dy) + bound[2] * vabs(r.dz));
+  const int decided = valid & bits((vabs(num) > numError) & (vabs(den) > denError));
+  const int ahead = bits((M4(num) ^ M4(den)) >= 0);
+  V4 t = num / den;
+  int hits = decided & ahead;
+  for (int m = valid & ~decided; m; m &= m - 1) {
+    const int l = __builtin_ctz(m);
+    if (const float exact = positiveDistance(p, l, r); exact > 0) t[l] = exact, hits |= 1 << l;
+  }
+  hits &= bits(t < splat4(tMax));
+  return {t, e[1], e[2], det, hits};
 }
 
 // The closest hit's t once more, in double: the float plane equation above can be off by a
