@@ -364,7 +364,7 @@ TEST(MeshShape, ParallelBuildAnswersLikeTheSequentialOne) {
 
 // The distance along the ray to the plane of a mesh triangle, in double.
 double planeDistance(const TriangleMesh& mesh, uint32_t triangle, const Ray& ray) {
-  double e1[3], e2[3], c[3];
+  double e1[3]{}, e2[3]{}, c[3]{};
   for (int a = 0; a < 3; ++a) {
     const double v0 = mesh.positions[mesh.indices[3 * triangle]][a];
     e1[a] = mesh.positions[mesh.indices[3 * triangle + 1]][a] - v0;

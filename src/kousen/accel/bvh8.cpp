@@ -142,12 +142,12 @@ struct Lanes {
 float positiveDistance(const Bvh8::Packet& p, int lane, const ShearedRay& r) {
   const int axis[3] = {r.kx, r.ky, r.kz};
   const double o[3] = {r.ox[0], r.oy[0], r.oz[0]}, d[3] = {r.dx[0], r.dy[0], r.dz[0]};
-  double e1[3], e2[3], c[3];
+  double e1[3]{}, e2[3]{}, c[3]{};
   for (int a = 0; a < 3; ++a) {
     const double v0 = p.p[0][axis[a]][lane];
     e1[a] = p.p[1][axis[a]][lane] - v0, e2[a] = p.p[2][axis[a]][lane] - v0, c[a] = v0 - o[a];
   }
-  double n[3], bound[3];
+  double n[3]{}, bound[3]{};
   for (int a = 0; a < 3; ++a) {
     const int i = (a + 1) % 3, j = (a + 2) % 3;
     n[a] = e1[i] * e2[j] - e1[j] * e2[i];
@@ -238,7 +238,7 @@ float positiveDistance(const Bvh8::Packet& p, int lane, const ShearedRay& r) {
 // of t. Computed once a ray. `t` (the float answer, in (0, tMax)) stands if rounding the exact
 // value would leave that interval.
 float exactDistance(const Bvh8::Packet& p, int lane, const Ray& ray, float t) {
-  double e1[3], e2[3], c[3];
+  double e1[3]{}, e2[3]{}, c[3]{};
   for (int a = 0; a < 3; ++a) {
     const double v0 = p.p[0][a][lane];
     e1[a] = p.p[1][a][lane] - v0, e2[a] = p.p[2][a][lane] - v0, c[a] = v0 - ray.o[a];
