@@ -56,24 +56,33 @@ inline V8 multiplySubtract(const V8& a, const V8& b, const V8& c) {
 #endif
 }
 
-// The slab test of one ray against a node's eight boxes, one multiply-subtract per plane: the
-// distance to plane p is p·(1/d) − o·(1/d). The near plane of each axis is chosen by the sign
-// bit of the direction. Every rounding in that (of 1/d, of o/d, of the product) is at most a few
-// ulps of (|p| + |o|)/|d|, and |p| is at most the tree's reach on that axis: the planes are
-// moved outwards by a bound on all of it, so that a box the ray touches is never culled. A zero
-// direction component is replaced by a tiny one of the same sign: its slabs then reject or
-// accept as a parallel ray's do, up to that bound.
+// The slab test of one ray against a node's eight boxes. A box the ray touches must never be
+// culled, so each side of the test errs outwards:
+// - the near planes, one multiply-subtract each: the distance to plane p is p·(1/d) − o·(1/d).
+//   Every rounding in that is at most a few ulps of (|p| + |o|)/|d|, and |p| is at most the
+//   tree's reach on that axis: the planes are moved outwards by a bound on all of it. A zero
+//   direction component is replaced there by a tiny one of the same sign, so that o·(1/d) is
+//   finite: its slabs then reject or accept as a parallel ray's do, up to that bound.
+// - the far planes, as (p − o)·(1/d) with 1/d rounded up by a few ulps: the error is relative
+//   to the distance itself, so a box behind the origin, even by a hair, is culled. That is the
+//   box of the surface a bounce leaves from, whenever that surface lies on the box's face (a
+//   floor, a wall, a roof): an absolute bound like the near planes' would enter it and test its
+//   triangles on every bounce. Here a zero component gives 1/d = ±∞: a plane the origin is not
+//   on gives ±∞, as for a parallel ray, and one it is on gives NaN, which the comparisons
+//   below ignore (the ray stays on that plane, inside the closed slab).
 struct BoxRay {
-  V8 invD[3], nearOffset[3], farOffset[3];
+  V8 invD[3], nearOffset[3], origin[3], farInvD[3];
   int nearPlane[3], farPlane[3];
 
   BoxRay(const Ray& r, const V4& inv, const Vec3& reach) {
+    const V4 farInv = splat4(1 + 4 * gamma(3)) / V4{r.d.x, r.d.y, r.d.z, 1};
     for (int a = 0; a < 3; ++a) {
       const float oInv = r.o[a] * inv[a];
       const float pad = gamma(8) * (reach[a] + std::abs(r.o[a])) * std::abs(inv[a]);
       invD[a] = splat8(inv[a]);
       nearOffset[a] = splat8(oInv + pad);
-      farOffset[a] = splat8(oInv - pad);
+      origin[a] = splat8(r.o[a]);
+      farInvD[a] = splat8(farInv[a]);
       const bool negative = std::signbit(inv[a]);
       nearPlane[a] = a + 3 * negative;
       farPlane[a] = a + 3 * !negative;
@@ -88,7 +97,7 @@ struct BoxRay {
     V8 enter = splat8(0), exit = splat8(tMax);
     for (int a = 0; a < 3; ++a) {
       const V8 tNear = multiplySubtract(n.bounds[nearPlane[a]], invD[a], nearOffset[a]);
-      const V8 tFar = multiplySubtract(n.bounds[farPlane[a]], invD[a], farOffset[a]);
+      const V8 tFar = (n.bounds[farPlane[a]] - origin[a]) * farInvD[a];
       enter = tNear > enter ? tNear : enter;
       exit = tFar < exit ? tFar : exit;
     }
@@ -123,7 +132,7 @@ struct ShearedRay {
 };
 
 // 1/d for the three axes in one division. A component below 1e-20 in magnitude (zero above
-// all) is replaced by ±1e-20 first, of the same sign (see BoxRay).
+// all) is replaced by ±1e-20 first, of the same sign (see BoxRay's near planes).
 inline V4 reciprocals(const Vec3& d) {
   const V4 v{d.x, d.y, d.z, 1}, tiny = splat4(1e-20f);
   const V4 clamped = V4(M4(tiny) | (M4(v) & M4{INT_MIN, INT_MIN, INT_MIN, INT_MIN}));
