@@ -2,7 +2,8 @@
 // readers, so both see the same triangles in the same order) and the same .rays batch, traced
 // by Intel Embree 3 (rtcIntersect1 / rtcOccluded1, default build quality), answering in the
 // same .hits format and printing the same JSON line as `kousen trace`. Embree is a benchmark
-// reference only; nothing in Kousen's renderer uses it.
+// reference only; nothing in Kousen's renderer uses it. With EMBREE_VERBOSE set, Embree prints
+// its configuration and its BVH's statistics (SAH cost, node and leaf counts) to stdout.
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -73,7 +74,8 @@ int main(int argc, char** argv) {
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   threads = arena.max_concurrency();
 
-  const std::string config = "threads=" + std::to_string(threads);
+  const std::string config =
+      "threads=" + std::to_string(threads) + (getenv("EMBREE_VERBOSE") ? ",verbose=2" : "");
   RTCDevice device = rtcNewDevice(config.c_str());
   rtcSetDeviceMemoryMonitorFunction(device, trackMemory, nullptr);
   // Built buildReps times like Kousen's (median and first reported); the last one is traced.

@@ -169,6 +169,76 @@ TEST(BvhTree, ParallelBuildEqualsTheSequentialOne) {
   for (size_t k = 0; k < boxes.size(); ++k) ASSERT_EQ(seen[k], 1) << "box " << k;
 }
 
+// With splitSahLeaves the SAH's leaves of more than a packet are split on, and marked: cutting
+// the tree at the marks must give back exactly the leaves of the tree built without the option.
+TEST(BvhTree, SplitSahLeavesMarksTheLeavesTheSahChose) {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-100, 100), s(0, 3);
+  std::vector<Bounds3> boxes(20000);
+  for (Bounds3& b : boxes) {
+    b.extend({u(rng), u(rng), u(rng)});
+    b.extend(b.lo + Vec3{s(rng), s(rng), s(rng)});
+  }
+  const BvhTree plain(boxes, {.maxLeaf = 8, .packet = 4});
+  const BvhTree split(boxes, {.maxLeaf = 8, .packet = 4, .splitSahLeaves = true});
+  // The leaves as sets of box indices, each sorted; `cut` stops at marked nodes.
+  auto leafSets = [](const BvhTree& tree, bool cut) {
+    std::vector<std::vector<uint32_t>> sets;
+    std::vector<uint32_t> stack{0};
+    while (!stack.empty()) {
+      const uint32_t i = stack.back();
+      stack.pop_back();
+      const BvhTree::Node& n = tree.nodes()[i];
+      if (!n.count && !(cut && n.sahLeaf)) {
+        stack.push_back(i + 1), stack.push_back(n.offset);
+        continue;
+      }
+      std::vector<uint32_t> items, below{i};
+      while (!below.empty()) {  // every leaf under the node
+        const BvhTree::Node& m = tree.nodes()[below.back()];
+        const uint32_t j = below.back();
+        below.pop_back();
+        if (!m.count) {
+          below.push_back(j + 1), below.push_back(m.offset);
+          continue;
+        }
+        for (uint32_t k = m.offset; k < m.offset + m.count; ++k) items.push_back(tree.order()[k]);
+      }
+      std::sort(items.begin(), items.end());
+      sets.push_back(items);
+    }
+    std::sort(sets.begin(), sets.end());
+    return sets;
+  };
+  size_t marked = 0;
+  for (const BvhTree::Node& n : split.nodes()) {
+    EXPECT_LE(n.count, 4u);
+    marked += n.sahLeaf;
+  }
+  EXPECT_GT(marked, 100u);  // the SAH keeps many leaves of 5 to 8 boxes here
+  for (const BvhTree::Node& n : plain.nodes()) EXPECT_FALSE(n.sahLeaf);
+  EXPECT_EQ(leafSets(split, true), leafSets(plain, false));
+}
+
+// The SAH cost of the mesh tree in Embree's measure: one triangle is the root node's test and
+// one packet's, both certain.
+TEST(MeshShape, SahCostCountsNodeAndPacketTests) {
+  auto mesh = std::make_shared<TriangleMesh>();
+  mesh->positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh->indices = {0, 1, 2};
+  EXPECT_DOUBLE_EQ(MeshShape(mesh).sahCost(), 2.0);
+  // Two clusters of four (one packet each) far apart: the root, then each packet with the
+  // probability of entering its box, its half area (1 × 1) over the root's (101 × 1).
+  mesh->indices.clear();
+  for (const float x : {0.0f, 100.0f})
+    for (int k = 0; k < 4; ++k) {
+      const auto base = uint32_t(mesh->positions.size());
+      mesh->positions.insert(mesh->positions.end(), {{x, 0, 0}, {x + 1, 0, 0}, {x, 1, 0}});
+      mesh->indices.insert(mesh->indices.end(), {base, base + 1, base + 2});
+    }
+  EXPECT_NEAR(MeshShape(mesh).sahCost(), 1 + 2 * 1.0 / 101, 1e-6);
+}
+
 TEST(Bvh, AgreesWithBruteForceOnSpheresTrianglesAndPlanes) {
   const Soup soup(200, 2000, true, 2);
   expectAgreement(soup.prims, 3, 20000);

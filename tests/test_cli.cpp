@@ -191,8 +191,9 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"build_ms", "build_first_ms", "rays", "reps", "median_s", "mrays_per_s",
-                          "hits", "bvh_bytes"})
+                          "hits", "bvh_bytes", "sah_cost"})
     EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GE(j["sah_cost"], 2.0);  // the root node and at least one packet
   EXPECT_EQ(j["rays"], 1000);
   EXPECT_EQ(j["reps"], 3);
   EXPECT_EQ(j["build_reps"], 3);

@@ -62,6 +62,7 @@ int runTrace(const TraceOptions& o) {
         {"mrays_per_s", median > 0 ? double(rays.size()) / median * 1e-6 : 0.0},
         {"hits", hitCount},
         {"bvh_bytes", mesh.memoryBytes()},
+        {"sah_cost", mesh.sahCost()},
         {"triangles", file.mesh->triangleCount()},
         {"threads", threads},
         {"occluded", o.occluded}};

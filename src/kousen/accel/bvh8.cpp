@@ -263,6 +263,11 @@ float exactDistance(const Bvh8::Packet& p, int lane, const Ray& ray, float t) {
 // depth of the binary tree, and collapsing never deepens it).
 constexpr int kStackSize = 7 * 100 + 1;
 
+double area(const Bounds3& b) {
+  const Vec3 e = b.hi - b.lo;
+  return double(e.x) * e.y + double(e.y) * e.z + double(e.z) * e.x;
+}
+
 }  // namespace
 
 Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
@@ -276,7 +281,7 @@ Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
         boxes[i].extend(mesh.positions[mesh.indices[3 * triangles[i] + k]]);
   });
   for (const Bounds3& b : boxes) reach_ = max(reach_, max(abs(b.lo), abs(b.hi)));
-  const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4});
+  const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4, .splitSahLeaves = true});
   bounds_ = tree.nodes()[0].bounds;
   // At most one eight-wide node per binary inner node, reserved once (growing would copy; the
   // pages of the unused rest are never touched).
@@ -298,6 +303,8 @@ void Bvh8::collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
                     std::vector<LeafPackets>& leaves, size_t& packets) {
   const auto& bin = tree.nodes();
   // Up to eight children: open the largest inner child until there are eight (or only leaves).
+  // That opens nodes the SAH would have kept as leaves, too, as Embree's wide builders do: a
+  // free slot costs as much to test as a used one, and a smaller box is entered less often.
   uint32_t kids[8];
   int count = 0;
   if (bin[binaryNode].count) {
@@ -321,6 +328,10 @@ void Bvh8::collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
       kids[count++] = bin[open].offset;
     }
   }
+  const auto probability = [root = area(bounds_)](const Bounds3& b) {
+    return root > 0 ? area(b) / root : 1.0;
+  };
+  sahCost_ += probability(bin[binaryNode].bounds);
   Node node;
   for (int a = 0; a < 3; ++a)
     node.bounds[a] = splat8(kInfinity), node.bounds[a + 3] = splat8(-kInfinity);
@@ -329,31 +340,39 @@ void Bvh8::collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
     const BvhTree::Node& k = bin[kids[i]];
     for (int a = 0; a < 3; ++a)
       node.bounds[a][i] = k.bounds.lo[a], node.bounds[a + 3][i] = k.bounds.hi[a];
-    if (!k.count) {
+    if (!k.count && !k.sahLeaf) {
       node.child[i] = int32_t(nodes_.size());
       nodes_.push_back({});
       continue;
     }
-    const uint32_t first = uint32_t(packets), n = (k.count + 3) / 4;
-    node.child[i] = ~int32_t(first * 16 + n);
-    leaves.push_back({kids[i], first});
+    // A leaf, or a subtree the SAH made one: its items are the slots from its leftmost leaf's
+    // to its rightmost leaf's.
+    uint32_t first = kids[i], last = kids[i];
+    while (!bin[first].count) ++first;
+    while (!bin[last].count) last = bin[last].offset;
+    const uint32_t begin = bin[first].offset, end = bin[last].offset + bin[last].count;
+    const uint32_t packet = uint32_t(packets), n = (end - begin + 3) / 4;
+    node.child[i] = ~int32_t(packet * 16 + n);
+    sahCost_ += n * probability(k.bounds);
+    leaves.push_back({begin, end - begin, packet});
     packets += n;
   }
   nodes_[into] = node;
   for (int i = 0; i < count; ++i)
-    if (!bin[kids[i]].count) collapse(tree, kids[i], uint32_t(node.child[i]), leaves, packets);
+    if (!bin[kids[i]].count && !bin[kids[i]].sahLeaf)
+      collapse(tree, kids[i], uint32_t(node.child[i]), leaves, packets);
 }
 
 void Bvh8::fill(const BvhTree& tree, const std::vector<uint32_t>& triangles,
                 const TriangleMesh& mesh, const LeafPackets& leaf) {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  const BvhTree::Node& k = tree.nodes()[leaf.binaryNode];
   Packet* p = &packets_[leaf.firstPacket];
-  for (uint32_t begin = k.offset; begin < k.offset + k.count; begin += 4, ++p) {
+  const uint32_t end = leaf.begin + leaf.count;
+  for (uint32_t begin = leaf.begin; begin < end; begin += 4, ++p) {
     for (auto& vertex : p->p)
       for (V4& axis : vertex) axis = splat4(kNaN);
     for (uint32_t& index : p->index) index = 0;
-    for (uint32_t lane = 0; lane < 4 && begin + lane < k.offset + k.count; ++lane) {
+    for (uint32_t lane = 0; lane < 4 && begin + lane < end; ++lane) {
       const uint32_t t = triangles[tree.order()[begin + lane]];
       for (int v = 0; v < 3; ++v) {
         const Vec3& q = mesh.positions[mesh.indices[3 * size_t(t) + v]];

@@ -29,6 +29,10 @@ class Bvh8 {
   bool occluded(const Ray& ray) const;
 
   size_t memoryBytes() const;
+  // The expected cost of a ray through the root box, in box tests of a node plus triangle tests
+  // of a packet: each weighted by the probability (surface area) of entering it. The measure
+  // Embree's statistics print, so the two trees can be compared.
+  double sahCost() const { return sahCost_; }
   // The box of all the triangles in the tree (empty for none).
   const Bounds3& bounds() const { return bounds_; }
 
@@ -50,8 +54,8 @@ class Bvh8 {
 
  private:
   struct LeafPackets {
-    uint32_t binaryNode;   // a leaf of the binary tree
-    uint32_t firstPacket;  // where its packets go
+    uint32_t begin, count;  // the leaf's slots in the binary tree's order()
+    uint32_t firstPacket;   // where its packets go
   };
   // Lays out the eight-wide node `into` over the binary subtree at binaryNode (and, recursively,
   // its inner children), listing the leaves and counting their packets.
@@ -63,6 +67,7 @@ class Bvh8 {
   BvhTree::Array<Node> nodes_;
   BvhTree::Array<Packet> packets_;
   Bounds3 bounds_;
+  double sahCost_ = 0;
   Vec3 reach_{
       0.0f};  // the largest |coordinate| of any vertex, per axis (bounds the box tests' rounding)
 };

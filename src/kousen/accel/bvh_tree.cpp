@@ -92,12 +92,14 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   const Bounds3 bounds{xyz(lo), xyz(hi)}, centroids{xyz(cLo), xyz(cHi)};
   const size_t n = end - begin;
   auto makeLeaf = [&] {
-    out[nodeIndex] = {bounds, uint32_t(begin), uint16_t(n), 0};
+    out[nodeIndex] = {bounds, uint32_t(begin), uint16_t(n), 0, false};
     ++stats.leaves;
     stats.maxLeafSize = std::max(stats.maxLeafSize, n);
     return nodeIndex;
   };
-  if (n == 1) return makeLeaf();
+  // The SAH never splits a node that fits one packet: its cost as a leaf is one test, and a
+  // split costs a traversal step more than that.
+  if (n == 1 || (n <= options_.packet && n <= options_.maxLeaf)) return makeLeaf();
 
   // A shift, not a division: this runs 90 times a node.
   const int shift = std::countr_zero(options_.packet);
@@ -170,6 +172,7 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   }
 
   size_t mid;
+  bool sahLeaf = false;
   if (bestAxis < 0 || depth >= kMaxSahDepth) {  // no SAH split (all centroids equal), or too deep
     if (n <= options_.maxLeaf) return makeLeaf();
     bestAxis = bestAxis < 0 ? 0 : bestAxis;
@@ -179,17 +182,28 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
         [&](const Item& a, const Item& b) { return a.centroid[bestAxis] < b.centroid[bestAxis]; });
   } else {
     const float splitCost = kTraversalCost + bestCost / std::max(area(bounds), 1e-30f);
-    if (n <= options_.maxLeaf && tests(n) <= splitCost) return makeLeaf();
-    auto it = std::partition(items.begin() + begin, items.begin() + end, [&](const Item& item) {
-      return std::min(bins - 1, int((item.centroid[bestAxis] - centroids.lo[bestAxis]) *
-                                    scale[bestAxis])) < bestSplit;
-    });
-    mid = size_t(it - items.begin());
+    sahLeaf = n <= options_.maxLeaf && tests(n) <= splitCost;
+    if (sahLeaf && !options_.splitSahLeaves) return makeLeaf();
+    if (sahLeaf) {
+      // Split into a full packet and the rest along the best axis, for a wide tree that opens
+      // this node (with maxLeaf ≤ 2 packets, that is two leaves and no further work).
+      mid = begin + options_.packet;
+      std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
+                       [&](const Item& a, const Item& b) {
+                         return a.centroid[bestAxis] < b.centroid[bestAxis];
+                       });
+    } else {
+      auto it = std::partition(items.begin() + begin, items.begin() + end, [&](const Item& item) {
+        return std::min(bins - 1, int((item.centroid[bestAxis] - centroids.lo[bestAxis]) *
+                                      scale[bestAxis])) < bestSplit;
+      });
+      mid = size_t(it - items.begin());
+    }
   }
   if (n < kParallelItems) {
     build(items, begin, mid, depth + 1, out, stats);
     const uint32_t second = build(items, mid, end, depth + 1, out, stats);
-    out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
+    out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis), sahLeaf};
     return nodeIndex;
   }
   // The two halves partition disjoint ranges of `items`: build them side by side, the first
@@ -206,7 +220,7 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
     if (!node.count) node.offset += second;  // an interior node's second child moves too
     out.push_back(node);
   }
-  out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis)};
+  out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis), sahLeaf};
   for (const Stats& s : {leftStats, rightStats}) {
     stats.leaves += s.leaves;
     stats.maxLeafSize = std::max(stats.maxLeafSize, s.maxLeafSize);

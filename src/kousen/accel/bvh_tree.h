@@ -20,6 +20,8 @@ class BvhTree {
     uint32_t offset;  // leaf: first slot in order(); interior: index of the second child
     uint16_t count;   // leaf: number of items; 0 for an interior node
     uint8_t axis;     // interior: the split axis, for front-to-back order
+    // Interior, with Options::splitSahLeaves: the SAH would have made this node one leaf.
+    bool sahLeaf;
   };
 
   struct Stats {
@@ -32,6 +34,11 @@ class BvhTree {
     // Items are tested this many at a time (SIMD packets): the SAH then counts a leaf of n
     // items as ⌈n / packet⌉ tests, and prefers leaves that fill their packets. A power of two.
     size_t packet = 1;
+    // Nodes the SAH would make leaves of more than `packet` items are split anyway, down to
+    // leaves of one packet, and marked sahLeaf. A wide tree collapsed from this one keeps such a
+    // node as one leaf, or opens it where a wide node has child slots to spare: eight boxes
+    // cost one test whether they are all used or not.
+    bool splitSahLeaves = false;
   };
 
   BvhTree() = default;

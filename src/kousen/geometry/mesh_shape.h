@@ -33,6 +33,7 @@ class MeshShape final : public Shape {
   // Triangles left out of the tree because they have no area (they can never be hit).
   size_t degenerateCount() const { return degenerate_; }
   size_t memoryBytes() const { return tree_.memoryBytes(); }
+  double sahCost() const { return tree_.sahCost(); }
 
  private:
   std::shared_ptr<const TriangleMesh> mesh_;
