@@ -127,16 +127,22 @@ TEST(Bvh, InvariantsHoldOnARandomSoup) {
   EXPECT_GT(bvh.tree().stats().sahCost, 0);
 }
 
-// Large subtrees are built concurrently and spliced: the tree must be the one a single thread
-// builds, node for node, and keep the invariants.
-TEST(BvhTree, ParallelBuildEqualsTheSequentialOne) {
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<float> u(-100, 100), s(0, 2);
-  std::vector<Bounds3> boxes(100000);
+// `count` boxes in [-100, 100]³, of sides up to `size`.
+std::vector<Bounds3> randomBoxes(size_t count, float size, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-100, 100), s(0, size);
+  std::vector<Bounds3> boxes(count);
   for (Bounds3& b : boxes) {
     b.extend({u(rng), u(rng), u(rng)});
     b.extend(b.lo + Vec3{s(rng), s(rng), s(rng)});
   }
+  return boxes;
+}
+
+// Large subtrees are built concurrently and spliced: the tree must be the one a single thread
+// builds, node for node, and keep the invariants.
+TEST(BvhTree, ParallelBuildEqualsTheSequentialOne) {
+  const std::vector<Bounds3> boxes = randomBoxes(100000, 2, 9);
   BvhTree one, two;
   withWorkers(1, [&] { one = BvhTree(boxes, {.maxLeaf = 4, .packet = 4}); });
   withWorkers(2, [&] { two = BvhTree(boxes, {.maxLeaf = 4, .packet = 4}); });
@@ -172,13 +178,7 @@ TEST(BvhTree, ParallelBuildEqualsTheSequentialOne) {
 // With splitSahLeaves the SAH's leaves of more than a packet are split on, and marked: cutting
 // the tree at the marks must give back exactly the leaves of the tree built without the option.
 TEST(BvhTree, SplitSahLeavesMarksTheLeavesTheSahChose) {
-  std::mt19937 rng(4);
-  std::uniform_real_distribution<float> u(-100, 100), s(0, 3);
-  std::vector<Bounds3> boxes(20000);
-  for (Bounds3& b : boxes) {
-    b.extend({u(rng), u(rng), u(rng)});
-    b.extend(b.lo + Vec3{s(rng), s(rng), s(rng)});
-  }
+  const std::vector<Bounds3> boxes = randomBoxes(20000, 3, 4);
   const BvhTree plain(boxes, {.maxLeaf = 8, .packet = 4});
   const BvhTree split(boxes, {.maxLeaf = 8, .packet = 4, .splitSahLeaves = true});
   // The leaves as sets of box indices, each sorted; `cut` stops at marked nodes.
