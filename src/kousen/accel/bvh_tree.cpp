@@ -14,7 +14,7 @@ namespace kousen {
 
 namespace {
 
-constexpr int kBins = 16;
+constexpr int kBins = 32;               // at most
 constexpr float kTraversalCost = 1.0f;  // relative to one test of an item (or packet)
 // Below this depth SAH splits as it likes; deeper, splits are by count (depth then grows only
 // by log2 of what is left), so the traversal stack can never overflow.
@@ -111,8 +111,10 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   float bestCost = kInfinity;
   const Vec3 extent = centroids.hi - centroids.lo;
   // One pass over the items bins them on all three axes (the items are the memory traffic).
-  // A small node gets a bin per item: more would mostly sweep empty bins.
-  const int bins = int(std::min<size_t>(kBins, n));
+  // As many bins as Embree's builders use: 4 + n/20, up to 32. Large nodes, near the root where
+  // a split matters most, get fine bins; small ones few, which mostly would sweep empty bins.
+  // (16 bins throughout left the dining room's SAH cost 7% above this.)
+  const int bins = int(std::min<size_t>(kBins, 4 + n / 20));
   // Two sets of bins, for even and odd items, merged before the sweep: neighbouring items mostly
   // fall in the same bin, and one set would make each update wait for the one before.
   Float4 binLo[2][3][kBins], binHi[2][3][kBins];
