@@ -1,7 +1,6 @@
 #include "kousen/accel/bvh8.h"
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -47,41 +46,27 @@ inline int bits(M4 m) {
 #endif
 }
 
-// a·b − c, rounded once where FMA exists.
-inline V8 multiplySubtract(const V8& a, const V8& b, const V8& c) {
-#ifdef __FMA__
-  return _mm256_fmsub_ps(a, b, c);
-#else
-  return a * b - c;
-#endif
-}
-
-// The slab test of one ray against a node's eight boxes. A box the ray touches must never be
-// culled, so each side of the test errs outwards:
-// - the near planes, one multiply-subtract each: the distance to plane p is p·(1/d) − o·(1/d).
-//   Every rounding in that is at most a few ulps of (|p| + |o|)/|d|, and |p| is at most the
-//   tree's reach on that axis: the planes are moved outwards by a bound on all of it. A zero
-//   direction component is replaced there by a tiny one of the same sign, so that o·(1/d) is
-//   finite: its slabs then reject or accept as a parallel ray's do, up to that bound.
-// - the far planes, as (p − o)·(1/d) with 1/d rounded up by a few ulps: the error is relative
-//   to the distance itself, so a box behind the origin, even by a hair, is culled. That is the
-//   box of the surface a bounce leaves from, whenever that surface lies on the box's face (a
-//   floor, a wall, a roof): an absolute bound like the near planes' would enter it and test its
-//   triangles on every bounce. Here a zero component gives 1/d = ±∞: a plane the origin is not
-//   on gives ±∞, as for a parallel ray, and one it is on gives NaN, which the comparisons
-//   below ignore (the ray stays on that plane, inside the closed slab).
+// The slab test of one ray against a node's eight boxes, each plane's distance computed as
+// (p − o)·(1/d). A box the ray touches must never be culled, so the test errs outwards, and
+// relative to the distance itself: 1/d is rounded down by a few ulps for the near planes and up
+// for the far ones, more than the roundings of p − o, of 1/d and of the product can take back.
+// The sign of a distance is then exact, so a box behind the origin, even by a hair, is culled:
+// the box of the surface a bounce leaves from, whenever that surface lies on the box's face (a
+// floor, a wall, a roof). An absolute bound on the rounding (a few ulps of the scene's size)
+// would enter it and test its triangles on every bounce.
+// A zero direction component gives 1/d = ±∞: a plane the origin is not on gives ±∞, as for a
+// parallel ray, and one it is on gives NaN, which the comparisons below ignore (the ray stays
+// on that plane, inside the closed slab).
 struct BoxRay {
-  V8 invD[3], nearOffset[3], origin[3], farInvD[3];
+  V8 origin[3], nearInvD[3], farInvD[3];
   int nearPlane[3], farPlane[3];
 
-  BoxRay(const Ray& r, const V4& inv, const Vec3& reach) {
-    const V4 farInv = splat4(1 + 4 * gamma(3)) / V4{r.d.x, r.d.y, r.d.z, 1};
+  BoxRay(const Ray& r, const V4& inv) {
+    const V4 nearInv = inv * splat4(1 - 12 * kMachineEpsilon);
+    const V4 farInv = inv * splat4(1 + 12 * kMachineEpsilon);
     for (int a = 0; a < 3; ++a) {
-      const float oInv = r.o[a] * inv[a];
-      const float pad = gamma(8) * (reach[a] + std::abs(r.o[a])) * std::abs(inv[a]);
-      invD[a] = splat8(inv[a]);
-      nearOffset[a] = splat8(oInv + pad);
       origin[a] = splat8(r.o[a]);
+      nearInvD[a] = splat8(nearInv[a]);
       farInvD[a] = splat8(farInv[a]);
       const bool negative = std::signbit(inv[a]);
       nearPlane[a] = a + 3 * negative;
@@ -96,7 +81,7 @@ struct BoxRay {
   Entered enter(const Bvh8::Node& n, float tMax) const {
     V8 enter = splat8(0), exit = splat8(tMax);
     for (int a = 0; a < 3; ++a) {
-      const V8 tNear = multiplySubtract(n.bounds[nearPlane[a]], invD[a], nearOffset[a]);
+      const V8 tNear = (n.bounds[nearPlane[a]] - origin[a]) * nearInvD[a];
       const V8 tFar = (n.bounds[farPlane[a]] - origin[a]) * farInvD[a];
       enter = tNear > enter ? tNear : enter;
       exit = tFar < exit ? tFar : exit;
@@ -131,13 +116,8 @@ struct ShearedRay {
   }
 };
 
-// 1/d for the three axes in one division. A component below 1e-20 in magnitude (zero above
-// all) is replaced by ±1e-20 first, of the same sign (see BoxRay's near planes).
-inline V4 reciprocals(const Vec3& d) {
-  const V4 v{d.x, d.y, d.z, 1}, tiny = splat4(1e-20f);
-  const V4 clamped = V4(M4(tiny) | (M4(v) & M4{INT_MIN, INT_MIN, INT_MIN, INT_MIN}));
-  return splat4(1) / (vabs(v) < tiny ? clamped : v);
-}
+// 1/d for the three axes in one division (±∞ for a zero component: see BoxRay).
+inline V4 reciprocals(const Vec3& d) { return splat4(1) / V4{d.x, d.y, d.z, 1}; }
 
 // The hits of a packet: t, and the edge functions of vertices 1 and 2 with their sum, whose
 // quotients are the barycentrics (divided only for the closest hit, at the end).
@@ -280,7 +260,6 @@ Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
       for (int k = 0; k < 3; ++k)
         boxes[i].extend(mesh.positions[mesh.indices[3 * triangles[i] + k]]);
   });
-  for (const Bounds3& b : boxes) reach_ = max(reach_, max(abs(b.lo), abs(b.hi)));
   const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4, .splitSahLeaves = true});
   bounds_ = tree.nodes()[0].bounds;
   // At most one eight-wide node per binary inner node, reserved once (growing would copy; the
@@ -386,7 +365,7 @@ void Bvh8::fill(const BvhTree& tree, const std::vector<uint32_t>& triangles,
 std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
   const V4 inv = reciprocals(ray.d);
-  const BoxRay box(ray, inv, reach_);
+  const BoxRay box(ray, inv);
   const ShearedRay sheared(ray, inv);
   float tMax = ray.tMax;
   // The closest hit so far, in scalars (an optional rebuilt at every hit costs store-forwarding
@@ -466,7 +445,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
 bool Bvh8::occluded(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return false;
   const V4 inv = reciprocals(ray.d);
-  const BoxRay box(ray, inv, reach_);
+  const BoxRay box(ray, inv);
   const ShearedRay sheared(ray, inv);
   int32_t stack[kStackSize];
   int top = 0;

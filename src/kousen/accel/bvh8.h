@@ -68,8 +68,6 @@ class Bvh8 {
   BvhTree::Array<Packet> packets_;
   Bounds3 bounds_;
   double sahCost_ = 0;
-  Vec3 reach_{
-      0.0f};  // the largest |coordinate| of any vertex, per axis (bounds the box tests' rounding)
 };
 
 }  // namespace kousen
