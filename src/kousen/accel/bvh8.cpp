@@ -98,21 +98,26 @@ struct ShearedRay {
   V4 sx, sy, sz;              // the shear
 
   ShearedRay(const Ray& r, const V4& inv) {
-    // In arithmetic rather than branches: those would be as unpredictable as the directions.
+    // In arithmetic and indexed loads rather than branches, which would be as unpredictable as
+    // the directions (Vec3's operator[] compiles to a choice, and the compiler made the choice of
+    // axes a branch with a copy of the setup for each).
     const Vec3 a = abs(r.d);
     const int yOverX = a.y > a.x, zLargest = a.z > std::max(a.x, a.y);
+    static constexpr int kNext[3] = {1, 2, 0};
     kz = yOverX + zLargest * (2 - yOverX);
-    kx = kz + 1 - 3 * (kz == 2);
-    ky = kx + 1 - 3 * (kx == 2);
-    sx = splat4(r.d[kx] * inv[kz]);
-    sy = splat4(r.d[ky] * inv[kz]);
-    sz = splat4(inv[kz]);
-    ox = splat4(r.o[kx]);
-    oy = splat4(r.o[ky]);
-    oz = splat4(r.o[kz]);
-    dx = splat4(r.d[kx]);
-    dy = splat4(r.d[ky]);
-    dz = splat4(r.d[kz]);
+    kx = kNext[kz];
+    ky = kNext[kx];
+    const float o[3] = {r.o.x, r.o.y, r.o.z}, d[3] = {r.d.x, r.d.y, r.d.z};
+    const float invZ = inv[kz];
+    sx = splat4(d[kx] * invZ);
+    sy = splat4(d[ky] * invZ);
+    sz = splat4(invZ);
+    ox = splat4(o[kx]);
+    oy = splat4(o[ky]);
+    oz = splat4(o[kz]);
+    dx = splat4(d[kx]);
+    dy = splat4(d[ky]);
+    dz = splat4(d[kz]);
   }
 };
 
