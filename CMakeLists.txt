@@ -31,8 +31,10 @@ if(KOUSEN_SANITIZE)
   add_compile_options(-fsanitize=${KOUSEN_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${KOUSEN_SANITIZE})
 endif()
-# The build runs where it is used, so tune for this machine.
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")
+# The build runs where it is used, so tune for this machine. KOUSEN_MARCH names another target
+# (bench/instruction_counts.sh builds for x86-64-v3, whose AVX2 Valgrind can run).
+set(KOUSEN_MARCH native CACHE STRING "the -march of Release builds")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=${KOUSEN_MARCH} -DNDEBUG")
 
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

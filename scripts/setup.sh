@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Kousen needs to build and test; with --bench also the
-# reference renderers the benchmarks compare against (POV-Ray, Embree, Blender Cycles).
+# reference renderers the benchmarks compare against (POV-Ray, Embree, Blender Cycles) and
+# Valgrind (bench/instruction_counts.sh).
 # Idempotent: it only calls apt-get when a package is missing. Run as root (or with sudo).
 set -euo pipefail
 
@@ -13,7 +14,7 @@ packages=(
   clang libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (part of CI)
 )
 if [[ ${1:-} == --bench ]]; then
-  packages+=(povray python3 libembree-dev time bc blender)
+  packages+=(povray python3 libembree-dev time bc blender valgrind)
 fi
 
 missing=()
