@@ -248,6 +248,18 @@ float exactDistance(const Bvh8::Packet& p, int lane, const Ray& ray, float t) {
 // depth of the binary tree, and collapsing never deepens it).
 constexpr int kStackSize = 7 * 100 + 1;
 
+// An inner child is referred to by its byte offset in the node array over 8 (x86's largest
+// address scale), not by its index: its address is then one scaled add instead of a multiply
+// by the node's size, which sat on the chain from one node's box test to the next node's loads.
+constexpr uint32_t kNodeScale = sizeof(Bvh8::Node) / 8;
+static_assert(sizeof(Bvh8::Node) % 8 == 0);
+constexpr size_t kMaxNodes = size_t(std::numeric_limits<int32_t>::max()) / kNodeScale;
+
+inline const Bvh8::Node& nodeAt(const Bvh8::Node* nodes, int32_t ref) {
+  return *reinterpret_cast<const Bvh8::Node*>(reinterpret_cast<const char*>(nodes) +
+                                              size_t(uint32_t(ref)) * 8);
+}
+
 double area(const Bounds3& b) {
   const Vec3 e = b.hi - b.lo;
   return double(e.x) * e.y + double(e.y) * e.z + double(e.z) * e.x;
@@ -325,7 +337,10 @@ void Bvh8::collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
     for (int a = 0; a < 3; ++a)
       node.bounds[a][i] = k.bounds.lo[a], node.bounds[a + 3][i] = k.bounds.hi[a];
     if (!k.count && !k.sahLeaf) {
-      node.child[i] = int32_t(nodes_.size());
+      if (nodes_.size() >= kMaxNodes)
+        throw std::length_error(
+            "a mesh this large needs more BVH nodes than one tree can refer to");
+      node.child[i] = int32_t(nodes_.size() * kNodeScale);
       nodes_.push_back({});
       continue;
     }
@@ -344,7 +359,7 @@ void Bvh8::collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
   nodes_[into] = node;
   for (int i = 0; i < count; ++i)
     if (!bin[kids[i]].count && !bin[kids[i]].sahLeaf)
-      collapse(tree, kids[i], uint32_t(node.child[i]), leaves, packets);
+      collapse(tree, kids[i], uint32_t(node.child[i]) / kNodeScale, leaves, packets);
 }
 
 void Bvh8::fill(const BvhTree& tree, const std::vector<uint32_t>& triangles,
@@ -389,7 +404,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   const Packet* packets = packets_.data();
   while (true) {
     if (ref >= 0) {
-      const Node& n = nodes[ref];
+      const Node& n = nodeAt(nodes, ref);
       const BoxRay::Entered entered = box.enter(n, tMax);
       if (int mask = entered.mask) {
         int i = __builtin_ctz(mask);
@@ -459,7 +474,7 @@ bool Bvh8::occluded(const Ray& ray) const {
   const Packet* packets = packets_.data();
   while (true) {
     if (ref >= 0) {
-      const Node& n = nodes[ref];
+      const Node& n = nodeAt(nodes, ref);
       if (int mask = box.enter(n, ray.tMax).mask) {
         ref = n.child[__builtin_ctz(mask)];
         for (mask &= mask - 1; mask; mask &= mask - 1) stack[top++] = n.child[__builtin_ctz(mask)];

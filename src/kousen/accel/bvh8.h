@@ -41,7 +41,8 @@ class Bvh8 {
   using V4 = Float4;
   using M4 = Int4;
 
-  // A child reference: an inner node's index (≥ 0), or a leaf as ~(first packet · 16 + packets).
+  // A child reference: an inner node's byte offset in the node array over 8 (≥ 0), or a leaf
+  // as ~(first packet · 16 + packets).
   struct alignas(32) Node {
     V8 bounds[6];  // lo x, y, z, then hi x, y, z of the children; unused slots are empty boxes
     int32_t child[8];
