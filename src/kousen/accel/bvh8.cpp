@@ -260,6 +260,17 @@ inline const Bvh8::Node& nodeAt(const Bvh8::Node* nodes, int32_t ref) {
                                               size_t(uint32_t(ref)) * 8);
 }
 
+// Asks for the first four cache lines of a child's node (most of its 224 bytes) or of its first
+// packet. Called for the children a closest-hit traversal puts on the stack: their lines then
+// arrive while the nearer subtree is traversed. That pays where the tree is larger than the
+// caches (random rays 6–8% faster on the dragon, igea and a 1M-triangle mesh) and costs nothing
+// measurable where it fits; for any-hit rays, which visit their stack in order, it did not pay.
+inline void prefetch(const Bvh8::Node* nodes, const Bvh8::Packet* packets, int32_t ref) {
+  const char* p = ref >= 0 ? reinterpret_cast<const char*>(&nodeAt(nodes, ref))
+                           : reinterpret_cast<const char*>(packets + (uint32_t(~ref) >> 4));
+  for (int offset = 0; offset < 256; offset += 64) __builtin_prefetch(p + offset);
+}
+
 double area(const Bounds3& b) {
   const Vec3 e = b.hi - b.lo;
   return double(e.x) * e.y + double(e.y) * e.z + double(e.z) * e.x;
@@ -418,6 +429,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
           const bool swap = entered.t[second] < entered.t[i];
           const int nearSlot = swap ? second : i, farSlot = swap ? i : second;
           stack[top++] = {n.child[farSlot], entered.t[farSlot]};
+          prefetch(nodes, packets, n.child[farSlot]);
           ref = n.child[nearSlot];
           continue;
         }
@@ -427,6 +439,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
         for (; mask; mask &= mask - 1) {
           i = __builtin_ctz(mask);
           const Entry c{n.child[i], entered.t[i]};
+          prefetch(nodes, packets, c.ref);
           int j = top++;
           while (j > base && stack[j - 1].t < c.t) stack[j] = stack[j - 1], --j;
           stack[j] = c;
