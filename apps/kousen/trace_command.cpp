@@ -42,11 +42,15 @@ int runTrace(const TraceOptions& o) {
     std::sort(buildTimes.begin(), buildTimes.end());
     std::vector<double> times;
     std::vector<HitRecord> hits;
-    for (int rep = 0; rep < o.reps; ++rep) {
-      const auto start = std::chrono::steady_clock::now();
-      traceBatch(mesh, rays, o.occluded, threads, hits);
-      times.push_back(secondsSince(start));
-    }
+    // All repetitions in one set of workers, as Embree's harness does: an arena made for each
+    // batch would bring its workers in afresh every time, and that was timed with the batch.
+    withWorkers(threads, [&] {
+      for (int rep = 0; rep < o.reps; ++rep) {
+        const auto start = std::chrono::steady_clock::now();
+        traceBatch(mesh, rays, o.occluded, 0, hits);
+        times.push_back(secondsSince(start));
+      }
+    });
     std::sort(times.begin(), times.end());
     const double median = times[times.size() / 2];
     if (!o.hits.empty()) writeHits(o.hits, hits);
