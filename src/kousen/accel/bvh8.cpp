@@ -75,8 +75,8 @@ struct BoxRay {
   }
 
   struct Entered {
-    V8 t;
-    int mask;
+    V8 t, exit;  // where the ray enters and leaves each child's box
+    int mask;    // the children it enters, by slot
   };
   Entered enter(const Bvh8::Node& n, float tMax) const {
     V8 enter = splat8(0), exit = splat8(tMax);
@@ -86,7 +86,7 @@ struct BoxRay {
       enter = tNear > enter ? tNear : enter;
       exit = tFar < exit ? tFar : exit;
     }
-    return {enter, bits(enter <= exit)};
+    return {enter, exit, bits(enter <= exit)};
   }
 };
 
@@ -271,22 +271,23 @@ inline void prefetch(const Bvh8::Node* nodes, const Bvh8::Packet* packets, int32
   for (int offset = 0; offset < 256; offset += 64) __builtin_prefetch(p + offset);
 }
 
-// A subtree on a traversal's stack, with the distance at which the ray enters its box.
+// A subtree on a traversal's stack, with the distance it is ordered by.
 struct Entry {
   int32_t ref;
   float t;
 };
 
 // Goes on into one of a node's entered children (two or more, `mask`) and pushes the others, so
-// that they pop in order of their entry distances: nearest first for a closest hit, which can
-// then skip what lies beyond it, and farthest first for any hit. A shadow ray starts on a
-// surface, and the boxes nearest its origin hold that surface's own neighbourhood, which it
-// leaves; far first finds a blocker in fewer steps (on the six benchmark meshes' shadow
-// batches, 5–17% fewer nodes and up to 26% fewer packets a ray than the children's stored order).
+// that they pop in order of `t`: nearest first for a closest hit, with `t` where the ray enters
+// each box (a popped subtree entered beyond the closest hit so far is skipped), and farthest
+// first for any hit, with `t` where the ray leaves each box. A shadow ray starts on a surface,
+// and the boxes nearest its origin hold that surface's own neighbourhood, which it leaves; the
+// box reaching farthest along the ray is the likelier to hold a blocker. On the six benchmark
+// meshes' shadow batches that visits 5–18% fewer nodes and up to 28% fewer packets a ray than
+// the children's stored order (ordering by the entry distance instead: 5–17%, up to 26%).
 template <bool kNearestFirst>
-[[gnu::always_inline]] inline int32_t descend(const Bvh8::Node& n, const BoxRay::Entered& entered,
-                                              int mask, Entry* stack, int& top,
-                                              const Bvh8::Node* nodes,
+[[gnu::always_inline]] inline int32_t descend(const Bvh8::Node& n, const V8& t, int mask,
+                                              Entry* stack, int& top, const Bvh8::Node* nodes,
                                               const Bvh8::Packet* packets) {
   const auto before = [](float a, float b) { return kNearestFirst ? a < b : a > b; };
   // Only a closest-hit traversal prefetches what it pushes: it pops in distance order and
@@ -299,17 +300,17 @@ template <bool kNearestFirst>
   mask &= mask - 1;
   const int second = __builtin_ctz(mask);
   if (!(mask & (mask - 1))) {  // two: one onto the stack, without branches
-    const bool swap = before(entered.t[second], entered.t[i]);
+    const bool swap = before(t[second], t[i]);
     const int nextSlot = swap ? second : i, laterSlot = swap ? i : second;
-    stack[top++] = push({n.child[laterSlot], entered.t[laterSlot]});
+    stack[top++] = push({n.child[laterSlot], t[laterSlot]});
     return n.child[nextSlot];
   }
   // More: insert each in order and go on with the one on top.
   const int base = top;
-  stack[top++] = {n.child[i], entered.t[i]};
+  stack[top++] = {n.child[i], t[i]};
   for (; mask; mask &= mask - 1) {
     i = __builtin_ctz(mask);
-    const Entry c = push({n.child[i], entered.t[i]});
+    const Entry c = push({n.child[i], t[i]});
     int j = top++;
     while (j > base && before(stack[j - 1].t, c.t)) stack[j] = stack[j - 1], --j;
     stack[j] = c;
@@ -461,7 +462,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
       const BoxRay::Entered entered = box.enter(n, tMax);
       if (const int mask = entered.mask) {
         // More than one entered: descend() orders them; one: go on into it, without the stack.
-        ref = mask & (mask - 1) ? descend<true>(n, entered, mask, stack, top, nodes, packets)
+        ref = mask & (mask - 1) ? descend<true>(n, entered.t, mask, stack, top, nodes, packets)
                                 : n.child[__builtin_ctz(mask)];
         continue;
       }
@@ -508,7 +509,7 @@ bool Bvh8::occluded(const Ray& ray) const {
       const Node& n = nodeAt(nodes, ref);
       const BoxRay::Entered entered = box.enter(n, ray.tMax);
       if (const int mask = entered.mask) {
-        ref = mask & (mask - 1) ? descend<false>(n, entered, mask, stack, top, nodes, packets)
+        ref = mask & (mask - 1) ? descend<false>(n, entered.exit, mask, stack, top, nodes, packets)
                                 : n.child[__builtin_ctz(mask)];
         continue;
       }
