@@ -75,8 +75,8 @@ struct BoxRay {
   }
 
   struct Entered {
-    V8 t, exit;  // where the ray enters and leaves each child's box
-    int mask;    // the children it enters, by slot
+    V8 entry, exit;  // where the ray enters and leaves each child's box
+    int mask;        // the children it enters, by slot
   };
   Entered enter(const Bvh8::Node& n, float tMax) const {
     V8 enter = splat8(0), exit = splat8(tMax);
@@ -264,7 +264,8 @@ inline const Bvh8::Node& nodeAt(const Bvh8::Node* nodes, int32_t ref) {
 // packet. Called for the children a closest-hit traversal puts on the stack: their lines then
 // arrive while the nearer subtree is traversed. That pays where the tree is larger than the
 // caches (random rays 6–8% faster on the dragon, igea and a 1M-triangle mesh) and costs nothing
-// measurable where it fits; for any-hit rays, which visit their stack in order, it did not pay.
+// measurable where it fits. For any-hit rays it did not pay: −1% to +2% in their old order
+// (children as stored), 0–8% slower in the present one (farthest first), on shadow batches.
 inline void prefetch(const Bvh8::Node* nodes, const Bvh8::Packet* packets, int32_t ref) {
   const char* p = ref >= 0 ? reinterpret_cast<const char*>(&nodeAt(nodes, ref))
                            : reinterpret_cast<const char*>(packets + (uint32_t(~ref) >> 4));
@@ -290,24 +291,23 @@ template <bool kNearestFirst>
                                               Entry* stack, int& top, const Bvh8::Node* nodes,
                                               const Bvh8::Packet* packets) {
   const auto before = [](float a, float b) { return kNearestFirst ? a < b : a > b; };
-  // Only a closest-hit traversal prefetches what it pushes: it pops in distance order and
-  // skips much of its stack, while any-hit rays did not gain from it.
-  const auto push = [&](const Entry& e) {
+  const auto prefetched = [&](const Entry& e) {  // for closest hits only: see prefetch()
     if constexpr (kNearestFirst) prefetch(nodes, packets, e.ref);
     return e;
   };
   int i = __builtin_ctz(mask);
   mask &= mask - 1;
-  // One or two (nine nodes in ten): the same steps for both, the second child's entry pushed
-  // but counted only if there is one. A branch on how many were entered mispredicts often;
-  // the choice between two stays a branch, whose prediction lets the next node's loads start
-  // before the distances are compared (choosing by bit masks instead, without a branch, made
-  // every ray 12–17% slower).
+  // One or two (nine nodes in ten) take the same steps: a branch on how many were entered
+  // mispredicted often. With one, `second` is the only child, the entry written above the top
+  // (within the stack's bound, as any push) is not counted, and its prefetch is of the node
+  // loaded next anyway. The choice between two is left to a branch (GCC 12 compiles it so):
+  // its prediction lets the next node's loads start before the distances are compared, and
+  // choosing by bit masks instead made every ray 12–17% slower.
   if (!(mask & (mask - 1))) {
     const int second = mask ? __builtin_ctz(mask) : i;
     const bool swap = before(t[second], t[i]);
     const int nextSlot = swap ? second : i, laterSlot = swap ? i : second;
-    stack[top] = push({n.child[laterSlot], t[laterSlot]});
+    stack[top] = prefetched({n.child[laterSlot], t[laterSlot]});
     top += mask != 0;
     return n.child[nextSlot];
   }
@@ -316,7 +316,7 @@ template <bool kNearestFirst>
   stack[top++] = {n.child[i], t[i]};
   for (; mask; mask &= mask - 1) {
     i = __builtin_ctz(mask);
-    const Entry c = push({n.child[i], t[i]});
+    const Entry c = prefetched({n.child[i], t[i]});
     int j = top++;
     while (j > base && before(stack[j - 1].t, c.t)) stack[j] = stack[j - 1], --j;
     stack[j] = c;
@@ -467,7 +467,7 @@ std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
       const Node& n = nodeAt(nodes, ref);
       const BoxRay::Entered entered = box.enter(n, tMax);
       if (const int mask = entered.mask) {
-        ref = descend<true>(n, entered.t, mask, stack, top, nodes, packets);
+        ref = descend<true>(n, entered.entry, mask, stack, top, nodes, packets);
         continue;
       }
     } else {
