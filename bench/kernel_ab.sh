@@ -8,8 +8,8 @@
 # random rays while the host is busy).
 #   bench/kernel_ab.sh VARIANT.cpp MESH RAYS [--occluded] [-- MESH RAYS [--occluded]]...
 # VARIANT.cpp is a version of src/kousen/accel/bvh8.cpp; the present working tree is A. Prints,
-# for each batch, the best and median nanoseconds a ray of each (one thread, REPS repetitions
-# each, first two dropped) and their ratios. Built into build-ab/.
+# for each batch, the best and median nanoseconds a ray of each (THREADS threads, default one;
+# REPS repetitions each, first two dropped) and their ratios. Built into build-ab/.
 set -euo pipefail
 (($# >= 3)) || { sed -n 2,12p "$0" >&2; exit 2; }
 # Paths as given, from where the script was started.
@@ -44,6 +44,6 @@ while (($# >= 2)); do
   if (($#)) && [[ $1 == --occluded ]]; then occ=(--occluded); shift; fi
   if (($#)) && [[ $1 == -- ]]; then shift; fi
   printf '%s %s %s: ' "$(basename "$mesh")" "$(basename "$rays")" "${occ[*]:-}"
-  build-ab/build/kousen trace "$mesh" "$rays" --threads 1 --reps $((2 * reps + 2)) "${occ[@]}" \
+  build-ab/build/kousen trace "$mesh" "$rays" --threads "${THREADS:-1}" --reps $((2 * reps + 2)) "${occ[@]}" \
     2>&1 >/dev/null | grep '^AB' | sed 's/^AB //'
 done
