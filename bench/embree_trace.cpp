@@ -4,6 +4,8 @@
 // same .hits format and printing the same JSON line as `kousen trace`. Embree is a benchmark
 // reference only; nothing in Kousen's renderer uses it. With EMBREE_VERBOSE set, Embree prints
 // its configuration and its BVH's statistics (SAH cost, node and leaf counts) to stdout.
+// --kousen traces the batch with Kousen too, alternating with Embree (below), and prints a
+// second line for it; --robust builds Embree's scene in its watertight mode.
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -16,7 +18,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "kousen/accel/ray_batch.h"
@@ -40,23 +44,44 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The JSON line of one tracer, with the keys of `kousen trace`'s.
+nlohmann::json summary(std::vector<double> buildTimes, std::vector<double> times,
+                       const std::vector<HitRecord>& hits, int threads, bool occluded) {
+  const double firstBuild = buildTimes.front();
+  std::sort(buildTimes.begin(), buildTimes.end());
+  std::sort(times.begin(), times.end());
+  const double median = times[times.size() / 2];
+  return {{"build_ms", buildTimes[buildTimes.size() / 2] * 1e3},
+          {"build_first_ms", firstBuild * 1e3},
+          {"build_reps", buildTimes.size()},
+          {"rays", hits.size()},
+          {"reps", times.size()},
+          {"median_s", median},
+          {"mrays_per_s", double(hits.size()) / median * 1e-6},
+          {"hits", std::count_if(hits.begin(), hits.end(),
+                                 [](const HitRecord& h) { return h.prim != kMissPrim; })},
+          {"threads", threads},
+          {"occluded", occluded}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(
-        stderr,
-        "usage: embree_trace MESH RAYS [-o HITS] [--threads N] [--reps R] [--build-reps B] "
-        "[--occluded]\n");
+    std::fprintf(stderr,
+                 "usage: embree_trace MESH RAYS [-o HITS] [--threads N] [--reps R] "
+                 "[--build-reps B] [--occluded] [--robust] [--kousen [--kousen-hits HITS]]\n");
     return 2;
   }
-  std::string hitsPath;
+  std::string hitsPath, kousenHitsPath;
   int threads = 0, reps = 1, buildReps = 1;
-  bool occluded = false;
+  bool occluded = false, robust = false, withKousen = false;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-o" && i + 1 < argc)
       hitsPath = argv[++i];
+    else if (a == "--kousen-hits" && i + 1 < argc)
+      kousenHitsPath = argv[++i];
     else if (a == "--threads" && i + 1 < argc)
       threads = std::atoi(argv[++i]);
     else if (a == "--reps" && i + 1 < argc)
@@ -65,6 +90,10 @@ int main(int argc, char** argv) {
       buildReps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--occluded")
       occluded = true;
+    else if (a == "--robust")  // Embree's watertight mode, for what Kousen's guarantees cost
+      robust = true;
+    else if (a == "--kousen")
+      withKousen = true;
     else
       return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
   }
@@ -78,15 +107,13 @@ int main(int argc, char** argv) {
       "threads=" + std::to_string(threads) + (getenv("EMBREE_VERBOSE") ? ",verbose=2" : "");
   RTCDevice device = rtcNewDevice(config.c_str());
   rtcSetDeviceMemoryMonitorFunction(device, trackMemory, nullptr);
-  // Built buildReps times like Kousen's (median and first reported); the last one is traced.
   RTCScene scene = nullptr;
-  std::vector<double> buildTimes;
   int64_t bvhBytes = 0;
-  for (int rep = 0; rep < buildReps; ++rep) {
+  const auto buildEmbree = [&] {
     if (scene) rtcReleaseScene(scene);
     const int64_t before = liveBytes;
-    const auto buildStart = std::chrono::steady_clock::now();
     scene = rtcNewScene(device);
+    if (robust) rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                           RTC_FORMAT_FLOAT3, 3 * sizeof(float),
@@ -101,17 +128,11 @@ int main(int argc, char** argv) {
     rtcAttachGeometry(scene, geom);
     rtcReleaseGeometry(geom);
     arena.execute([&] { rtcCommitScene(scene); });
-    buildTimes.push_back(secondsSince(buildStart));
     // The vertex and index copies are the mesh, not the BVH: count what the build added.
     bvhBytes = liveBytes - before - int64_t(mesh.positions.size() * 12 + mesh.indices.size() * 4);
-  }
-  const double firstBuild = buildTimes.front();
-  std::sort(buildTimes.begin(), buildTimes.end());
-
+  };
   std::vector<HitRecord> hits(rays.size());
-  std::vector<double> times;
-  for (int rep = 0; rep < reps; ++rep) {
-    const auto start = std::chrono::steady_clock::now();
+  const auto traceEmbree = [&] {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, rays.size(), 1024),
                         [&](const tbb::blocked_range<size_t>& r) {
@@ -136,27 +157,54 @@ int main(int argc, char** argv) {
                           }
                         });
     });
-    times.push_back(secondsSince(start));
-  }
-  std::sort(times.begin(), times.end());
-  const double median = times[times.size() / 2];
+  };
+  // With --kousen, Kousen's tracer runs in this process too, as `kousen trace` runs it (the same
+  // calls) and in the same workers as Embree (one task arena), each build and each repetition
+  // alternating with Embree's, the first of each pair swapped every time. On these shared
+  // machines timings drift by 10-20 % within minutes, so two processes run one after the other
+  // can be far apart; two tracers alternating every few milliseconds see the same machine.
+  std::optional<MeshShape> kousen;
+  std::vector<HitRecord> kousenHits;
+  const auto buildKousen = [&] {
+    kousen.reset();
+    arena.execute([&] { kousen.emplace(file.mesh); });
+  };
+  const auto traceKousen = [&] {
+    arena.execute([&] { traceBatch(*kousen, rays, occluded, 0, kousenHits); });
+  };
+  // Each of `steps` run `count` times, alternating; returns each one's times.
+  const auto alternate = [](int count, const std::vector<std::function<void()>>& steps) {
+    std::vector<std::vector<double>> times(steps.size());
+    for (int rep = 0; rep < count; ++rep)
+      for (size_t k = 0; k < steps.size(); ++k) {
+        const size_t s = (rep & 1) ? steps.size() - 1 - k : k;
+        const auto start = std::chrono::steady_clock::now();
+        steps[s]();
+        times[s].push_back(secondsSince(start));
+      }
+    return times;
+  };
+  std::vector<std::function<void()>> builds{buildEmbree}, traces{traceEmbree};
+  if (withKousen) builds.push_back(buildKousen), traces.push_back(traceKousen);
+  // Built buildReps times like Kousen's (median and first reported); the last one is traced.
+  const auto buildTimes = alternate(buildReps, builds);
+  const auto times = alternate(reps, traces);
   if (!hitsPath.empty()) writeHits(hitsPath, hits);
-  const size_t hitCount = size_t(std::count_if(
-      hits.begin(), hits.end(), [](const HitRecord& h) { return h.prim != kMissPrim; }));
-  const nlohmann::json line = {{"build_ms", buildTimes[buildTimes.size() / 2] * 1e3},
-                               {"build_first_ms", firstBuild * 1e3},
-                               {"build_reps", buildReps},
-                               {"rays", rays.size()},
-                               {"reps", reps},
-                               {"median_s", median},
-                               {"mrays_per_s", double(rays.size()) / median * 1e-6},
-                               {"hits", hitCount},
-                               {"bvh_bytes", bvhBytes},
-                               {"peak_bytes", int64_t(peakBytes)},
-                               {"triangles", mesh.triangleCount()},
-                               {"threads", threads},
-                               {"occluded", occluded}};
+  nlohmann::json line = summary(buildTimes[0], times[0], hits, threads, occluded);
+  line["tracer"] = robust ? "embree-robust" : "embree";
+  line["bvh_bytes"] = bvhBytes;
+  line["peak_bytes"] = int64_t(peakBytes);
+  line["triangles"] = mesh.triangleCount();
   std::printf("%s\n", line.dump().c_str());
+  if (withKousen) {
+    if (!kousenHitsPath.empty()) writeHits(kousenHitsPath, kousenHits);
+    line = summary(buildTimes[1], times[1], kousenHits, threads, occluded);
+    line["tracer"] = "kousen";
+    line["bvh_bytes"] = kousen->memoryBytes();
+    line["sah_cost"] = kousen->sahCost();
+    line["triangles"] = mesh.triangleCount();
+    std::printf("%s\n", line.dump().c_str());
+  }
   rtcReleaseScene(scene);
   rtcReleaseDevice(device);
   return 0;

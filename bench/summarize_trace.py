@@ -1,5 +1,9 @@
 #!/usr/bin/env python3
-"""Helper of bench/embree_compare.sh: one JSON row per (mesh, kind, threads), then the table."""
+"""Helper of bench/embree_compare.sh: one JSON row per (mesh, kind, threads), then the table.
+
+  summarize_trace.py MESH KIND K.json E.json K.hits E.hits K-build.json E-build.json K.rss E.rss
+  summarize_trace.py --table ROWS.jsonl
+"""
 import array, json, math, statistics, sys
 
 def hits(path):
@@ -39,15 +43,16 @@ if sys.argv[1] == "--table":
           f"worst disagreement {max(r['disagree'] / r['rays'] for r in two):.2e}")
     sys.exit(0)
 
-mesh, kind, kj, ej, kh, eh, kr, er = sys.argv[1:]
+mesh, kind, kj, ej, kh, eh, kb, eb, kr, er = sys.argv[1:]
 k, e = json.load(open(kj)), json.load(open(ej))
+kb, eb = json.load(open(kb)), json.load(open(eb))
 kf, ki = hits(kh); ef, ei = hits(eh)
 n = len(kf) // 4
 disagree = sum(1 for i in range(n) if not agree(kf, ki, ef, ei, i))
 rss = lambda p: int(open(p).read().split()[-1]) / 1024
 print(json.dumps({"mesh": mesh, "kind": kind, "threads": k["threads"], "triangles": k["triangles"],
                   "rays": n, "k_mrays": k["mrays_per_s"], "e_mrays": e["mrays_per_s"],
-                  "k_build": k["build_ms"], "e_build": e["build_ms"],
-                  "k_build_first": k["build_first_ms"], "e_build_first": e["build_first_ms"],
+                  "k_build": kb["build_ms"], "e_build": eb["build_ms"],
+                  "k_build_first": kb["build_first_ms"], "e_build_first": eb["build_first_ms"],
                   "k_bytes": k["bvh_bytes"],
                   "e_bytes": e["bvh_bytes"], "k_rss": rss(kr), "e_rss": rss(er), "disagree": disagree}))
