@@ -53,12 +53,19 @@ TEST(RayBatch, TracesClosestHitsOcclusionTminAndNonFiniteRays) {
       {nan, 0, 5, 0, 0, 0, -1, kInfinity},   // NaN origin
       {0, 0, 5, 0, kInfinity, 0, -1, kInfinity},
       {0, 0, 5, 2, 0, 0, -1, 1},  // empty interval
+      // rays.md counts hits in (tmin, tmax), so a negative tmin takes in what lies behind the
+      // origin: from the centre, the back of the sphere at t ≈ -1.
+      {0, 0, 0, -2, 0, 0, -1, kInfinity},
+      {0, 0, 0, -0.5f, 0, 0, -1, kInfinity},       // the back is behind tmin: the front, t ≈ 1
+      {0, 0, 5, -kInfinity, 0, 0, -1, kInfinity},  // an infinite component: a miss
   };
   const auto hits = traceBatch(sphere, rays, false, 2);
   EXPECT_NEAR(hits[0].t, 4, 1e-2);
   EXPECT_LT(hits[0].prim, sphere.mesh().triangleCount());
   EXPECT_NEAR(hits[1].t, 6, 1e-2);
-  for (int i : {2, 3, 4, 5, 6}) {
+  EXPECT_NEAR(hits[7].t, -1, 1e-2);
+  EXPECT_NEAR(hits[8].t, 1, 1e-2);
+  for (int i : {2, 3, 4, 5, 6, 9}) {
     EXPECT_EQ(hits[i].prim, kMissPrim) << i;
     EXPECT_TRUE(std::isinf(hits[i].t)) << i;
   }
@@ -66,6 +73,10 @@ TEST(RayBatch, TracesClosestHitsOcclusionTminAndNonFiniteRays) {
   EXPECT_EQ(occ[0].prim, kOccludedPrim);
   EXPECT_EQ(occ[0].t, 0);
   EXPECT_EQ(occ[2].prim, kMissPrim);
+  EXPECT_EQ(occ[7].prim, kOccludedPrim);
+  EXPECT_EQ(occ[9].prim, kMissPrim);
+  // Occluded only behind the origin: the segment (-2, -0.5) crosses the sphere's back.
+  EXPECT_EQ(traceBatch(sphere, {{0, 0, 0, -2, 0, 0, 1, -0.5f}}, true, 1)[0].prim, kOccludedPrim);
   EXPECT_TRUE(hitsAgree(hits[0], {hits[0].t * (1 + 5e-5f), 0, 0, 0}));  // another prim, same t
   EXPECT_FALSE(hitsAgree(hits[0], {hits[0].t * 1.001f, hits[0].prim, 0, 0}));
   EXPECT_FALSE(hitsAgree(hits[0], hits[3]));

@@ -59,11 +59,12 @@ bool finite(const RayRecord& r) {
          std::isfinite(r.dy) && std::isfinite(r.dz) && std::isfinite(r.tmin) && !std::isnan(r.tmax);
 }
 
-// Our rays start at t = 0: a ray starting at tmin > 0 is moved there (the answer's t is then
-// shifted back).
+// Our rays start at t = 0: a ray with another tmin (rays.md allows a negative one, which takes
+// in what lies behind the origin) is moved to start there, and the answer's t is shifted back.
+// A ray whose moved origin overflows misses, as any ray with an infinite component does.
 Ray toRay(const RayRecord& r) {
   const Vec3 o{r.ox, r.oy, r.oz}, d{r.dx, r.dy, r.dz};
-  if (r.tmin > 0) return {o + d * r.tmin, d, r.tmax - r.tmin};
+  if (r.tmin != 0) return {o + d * r.tmin, d, r.tmax - r.tmin};
   return {o, d, r.tmax};
 }
 
@@ -102,7 +103,7 @@ void traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays, bool 
       if (occlusion) {
         if (mesh.occluded(ray)) h = {0, kOccludedPrim, 0, 0};
       } else if (auto sh = mesh.intersect(ray)) {
-        h = {sh->t + std::max(0.0f, r.tmin), sh->index, sh->u, sh->v};
+        h = {sh->t + r.tmin, sh->index, sh->u, sh->v};
       }
     }
   });
