@@ -97,6 +97,24 @@ TEST(PlyReader, TriangleStripsAlternateWindingRestartAndDropRepeats) {
   EXPECT_EQ(m.mesh->indices, (std::vector<uint32_t>{0, 1, 2, 2, 1, 3, 5, 4, 3}));
 }
 
+TEST(PlyReader, BinaryStripsWithUnsignedIndicesRestartAtTheirLargestValue) {
+  // The same strip as above, as `list uchar uint`: the restart −1 is stored as 2³² − 1.
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 6\nproperty float x\n"
+      "property float y\nproperty float z\nelement tristrips 1\n"
+      "property list uchar uint vertex_indices\nend_header\n";
+  const float xy[6][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}, {0, 2}, {1, 2}};
+  for (const auto& v : xy) s += bytesOf(v[0], false) + bytesOf(v[1], false) + bytesOf(0.0f, false);
+  s += bytesOf(uint8_t(9), false);
+  for (uint32_t i : {0u, 1u, 2u, 3u, 0xFFFFFFFFu, 4u, 4u, 5u, 3u}) s += bytesOf(i, false);
+  const MeshFile m = readPly(writeTemp("strip-uint.ply", s));
+  EXPECT_EQ(m.mesh->indices, (std::vector<uint32_t>{0, 1, 2, 2, 1, 3, 5, 4, 3}));
+  // In a face, 2³² − 1 is no restart but an index past the vertices: an error naming it.
+  std::string face = s;
+  face.replace(face.find("element tristrips 1"), 19, "element face 1");
+  EXPECT_THROW(readPly(writeTemp("face-uint.ply", face)), InputError);
+}
+
 TEST(PlyReader, MalformedFilesAreErrorsNamingThePlace) {
   EXPECT_NE(errorOf("magic.ply", "plyx\n").find("not a PLY file"), std::string::npos);
   EXPECT_NE(

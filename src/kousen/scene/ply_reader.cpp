@@ -318,7 +318,10 @@ MeshFile readPly(const std::filesystem::path& path) {
           }
           for (size_t k = body.listLength(p); k > 0; --k) {
             const double idx = body.read(p.type);
-            if (e.name == "tristrips" && idx == -1) {
+            // A restart is −1, which writers of unsigned 32-bit indices store as 2³² − 1 (no
+            // vertex can have that index: the count is checked against the file's size).
+            if (e.name == "tristrips" &&
+                (idx == -1 || (p.type == Type::kUint32 && idx == 0xFFFFFFFFu))) {
               ids.push_back(UINT32_MAX);  // restart
               continue;
             }
