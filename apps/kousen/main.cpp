@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
   kousen::TraceOptions t;
   CLI::App* trace = app.add_subcommand(
       "trace", "Trace a ray batch against a mesh (../shared/formats/rays.md) and time it");
-  trace->add_option("mesh", t.mesh, "Mesh file (.obj, .ply)")->required();
+  trace->add_option("mesh", t.mesh, "Mesh file (.obj, .ply, .gltf, .glb) or a folder of them")
+      ->required();
   trace->add_option("rays", t.rays, "Ray batch (.rays)")->required();
   trace->add_option("-o,--output", t.hits, "Write the answers (.hits)");
   trace->add_option("--threads", t.threads, "Worker threads (0: all cores)")
@@ -101,7 +102,8 @@ int main(int argc, char** argv) {
 
   kousen::RaysOptions r;
   CLI::App* rays = app.add_subcommand("rays", "Make a ray batch for a mesh");
-  rays->add_option("mesh", r.mesh, "Mesh file (.obj, .ply)")->required();
+  rays->add_option("mesh", r.mesh, "Mesh file (.obj, .ply, .gltf, .glb) or a folder of them")
+      ->required();
   rays->add_option("--kind", r.kind, "Which rays")
       ->required()
       ->check(CLI::IsMember({"primary", "diffuse", "random", "shadow"}));
