@@ -11,6 +11,7 @@
 #include "kousen/accel/linear.h"
 #include "kousen/geometry/instance.h"
 #include "kousen/geometry/mesh_shape.h"
+#include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
 #include "kousen/geometry/sphere_mesh.h"
@@ -20,6 +21,13 @@
 #include "kousen/util/parallel.h"
 
 namespace kousen {
+
+// The arrays of an eight-wide tree, for checking its invariants.
+struct Bvh8Access {
+  static const auto& nodes(const Bvh8& b) { return b.nodes_; }
+  static const auto& packets(const Bvh8& b) { return b.packets_; }
+};
+
 namespace {
 
 // Random spheres and triangles (and a plane) in a box, owned here.
@@ -222,6 +230,76 @@ TEST(BvhTree, SplitSahLeavesMarksTheLeavesTheSahChose) {
 
 // The SAH cost of the mesh tree in Embree's measure: one triangle is the root node's test and
 // one packet's, both certain.
+// The collapsed eight-wide tree, walked from its root: every node reached once, every slot's
+// box inside its parent's, an unused slot an empty box (never entered), every triangle given
+// to the build in exactly one lane of one packet with the mesh's own vertices, inside its
+// leaf's box, and the triangles left out nowhere.
+TEST(Bvh8, InvariantsHoldAfterTheCollapse) {
+  const auto mesh = makeSphereMesh({3, -2, 1}, 2, 20000, /*bumpy=*/true);
+  std::vector<uint32_t> triangles;
+  for (uint32_t t = 0; t < mesh->triangleCount(); ++t)
+    if (t % 97 != 5) triangles.push_back(t);
+  const Bvh8 bvh(*mesh, triangles);
+  const auto& nodes = Bvh8Access::nodes(bvh);
+  const auto& packets = Bvh8Access::packets(bvh);
+  std::vector<int> nodeSeen(nodes.size()), packetSeen(packets.size()),
+      triangleSeen(mesh->triangleCount());
+  const auto inside = [](const Vec3& p, const Vec3& lo, const Vec3& hi) {
+    return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
+  };
+  struct Pending {
+    int32_t ref;
+    Vec3 lo, hi;
+  };
+  std::vector<Pending> pending = {{0, bvh.bounds().lo, bvh.bounds().hi}};
+  while (!pending.empty()) {
+    const Pending at = pending.back();
+    pending.pop_back();
+    ASSERT_EQ(size_t(at.ref) * 8 % sizeof(Bvh8::Node), 0u);
+    const size_t index = size_t(at.ref) * 8 / sizeof(Bvh8::Node);
+    ASSERT_LT(index, nodes.size());
+    ++nodeSeen[index];
+    const Bvh8::Node& n = nodes[index];
+    for (int s = 0; s < 8; ++s) {
+      const Vec3 lo{n.bounds[0][s], n.bounds[1][s], n.bounds[2][s]},
+          hi{n.bounds[3][s], n.bounds[4][s], n.bounds[5][s]};
+      if (!(lo.x <= hi.x)) {
+        EXPECT_TRUE(lo.x > hi.x && lo.y > hi.y && lo.z > hi.z) << "node " << index;
+        EXPECT_EQ(n.child[s], 0) << "node " << index << " slot " << s;
+        continue;
+      }
+      EXPECT_TRUE(inside(lo, at.lo, at.hi) && inside(hi, at.lo, at.hi)) << "node " << index;
+      if (n.child[s] >= 0) {
+        EXPECT_NE(n.child[s], 0) << "the root as a child";
+        pending.push_back({n.child[s], lo, hi});
+        continue;
+      }
+      const uint32_t code = ~uint32_t(n.child[s]), first = code >> 4, count = code & 15;
+      EXPECT_GE(count, 1u);
+      ASSERT_LE(first + count, packets.size());
+      for (uint32_t k = first; k < first + count; ++k) {
+        ++packetSeen[k];
+        for (int lane = 0; lane < 4; ++lane) {
+          if (std::isnan(packets[k].p[0][0][lane])) continue;  // an unused lane
+          const uint32_t t = packets[k].index[lane];
+          ASSERT_LT(t, mesh->triangleCount());
+          ++triangleSeen[t];
+          for (int v = 0; v < 3; ++v) {
+            const Vec3 q{packets[k].p[v][0][lane], packets[k].p[v][1][lane],
+                         packets[k].p[v][2][lane]};
+            EXPECT_EQ(q, mesh->positions[mesh->indices[3 * t + v]]) << "triangle " << t;
+            EXPECT_TRUE(inside(q, lo, hi)) << "triangle " << t;
+          }
+        }
+      }
+    }
+  }
+  for (size_t i = 0; i < nodes.size(); ++i) EXPECT_EQ(nodeSeen[i], 1) << "node " << i;
+  for (size_t k = 0; k < packets.size(); ++k) EXPECT_EQ(packetSeen[k], 1) << "packet " << k;
+  for (uint32_t t = 0; t < mesh->triangleCount(); ++t)
+    EXPECT_EQ(triangleSeen[t], t % 97 != 5 ? 1 : 0) << "triangle " << t;
+}
+
 TEST(MeshShape, SahCostCountsNodeAndPacketTests) {
   auto mesh = std::make_shared<TriangleMesh>();
   mesh->positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
@@ -244,6 +322,23 @@ TEST(Bvh, AgreesWithBruteForceOnSpheresTrianglesAndPlanes) {
   expectAgreement(soup.prims, 3, 20000);
 }
 
+// Metaball groups are bounded shapes of the top level like any other: among spheres,
+// triangles and a plane, twenty groups (some overlapping, one inside another's box) must give
+// the brute-force loop's nearest hits and occlusion answers.
+TEST(Bvh, AgreesWithBruteForceWithMetaballGroups) {
+  Soup soup(100, 1000, true, 12);
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(-10, 10), spread(-1.5f, 1.5f), radius(0.4f, 1.2f);
+  for (int k = 0; k < 20; ++k) {
+    const Vec3 c{u(rng), u(rng), u(rng)};
+    std::vector<Metaballs::Ball> balls;
+    for (int i = 0; i < 40; ++i)
+      balls.push_back({c + Vec3{spread(rng), spread(rng), spread(rng)}, radius(rng), 1});
+    soup.add(std::make_unique<Metaballs>(std::move(balls), 0.4f, Metaballs::Kernel::kQuartic));
+  }
+  expectAgreement(soup.prims, 14, 6000);
+}
+
 TEST(Bvh, CoincidentPrimitivesAndTinyScenes) {
   Soup same(0, 0, false, 0);
   for (int i = 0; i < 100; ++i)
@@ -258,11 +353,20 @@ TEST(Bvh, CoincidentPrimitivesAndTinyScenes) {
 }
 
 TEST(Bvh, NonFiniteRaysMiss) {
-  const Soup soup(50, 50, false, 7);
+  Soup soup(50, 50, false, 7);
+  // Every kind of bounded shape: a mesh, an instance of it (whose ray is transformed) and a
+  // metaball group, all around the origin where the rays below start.
+  const MeshShape mesh(makeSphereMesh({0, 0, 0}, 2, 500));
+  soup.add(std::make_unique<Instance>(mesh, Transform::scale({1, 2, 3})));
+  soup.add(std::make_unique<MeshShape>(makeSphereMesh({0, 0, 0}, 1, 500)));
+  soup.add(std::make_unique<Metaballs>(std::vector<Metaballs::Ball>{{{0, 0, 0}, 3, 1}}, 0.5f,
+                                       Metaballs::Kernel::kQuartic));
   const BvhAggregate bvh(soup.prims);
+  ASSERT_TRUE(bvh.intersect(Ray{{0, 0, 0}, {0, 0, 1}}));  // the finite ray does hit
   const float nan = std::nanf(""), inf = kInfinity;
   for (const Ray& r :
-       {Ray{{nan, 0, 0}, {0, 0, 1}}, Ray{{0, 0, 0}, {inf, 0, 1}}, Ray{{0, 0, 0}, {0, nan, 1}}}) {
+       {Ray{{nan, 0, 0}, {0, 0, 1}}, Ray{{0, 0, 0}, {inf, 0, 1}}, Ray{{0, 0, 0}, {0, nan, 1}},
+        Ray{{0, 0, -inf}, {0, 0, 1}}, Ray{{0, 0, 0}, {nan, nan, nan}}}) {
     EXPECT_FALSE(bvh.intersect(r));
     EXPECT_FALSE(bvh.occluded(r));
   }

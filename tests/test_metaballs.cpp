@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -254,6 +255,51 @@ TEST(Metaballs, ALargeGroupAgreesWithItsOwnField) {
     }
   }
   EXPECT_GT(hits, 30);
+}
+
+// The group's own BVH over its balls against a loop over all of them: along a ray only the
+// balls whose spheres of influence it crosses contribute, so a group made of just those
+// (found by brute force) must give the same first crossing. A ball the BVH lost, or a subtree
+// it skipped, changes the answer. Rays in every direction, from inside the cloud and outside,
+// half of them segments (as shadow rays are).
+TEST(Metaballs, ALargeGroupAnswersLikeTheBallsTheRayMeets) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-8, 8), radius(0.3f, 0.9f), strength(0.5f, 1.5f);
+  std::normal_distribution<float> g;
+  std::vector<Ball> balls;
+  for (int i = 0; i < 3000; ++i)
+    balls.push_back({{u(rng), u(rng) * 0.5f, u(rng)}, radius(rng), i % 10 ? strength(rng) : -0.5f});
+  const Metaballs blob(balls, 0.5f, Kernel::kWyvill);
+  int hits = 0, segments = 0, compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 o =
+        i % 2 ? Vec3{u(rng), u(rng), u(rng)} : normalize(Vec3{g(rng), g(rng), g(rng)}) * 14.0f;
+    const Vec3 d = i % 2 ? Vec3{g(rng), g(rng), g(rng)} : Vec3{u(rng), u(rng) * 0.5f, u(rng)} - o;
+    Ray ray{o, d};
+    if (i % 4 < 2) ray.tMax = std::abs(u(rng)) / length(d), ++segments;
+    std::vector<Ball> met;
+    for (const Ball& b : balls) {
+      // The ray's closest approach to the centre, within the segment, inside the radius.
+      const float t = std::clamp(dot(b.center - ray.o, ray.d) / dot(ray.d, ray.d), 0.0f,
+                                 std::min(ray.tMax, 1e30f));
+      if (length(ray.at(t) - b.center) < b.radius * 1.0001f) met.push_back(b);
+    }
+    const auto got = blob.intersect(ray);
+    if (met.empty()) {
+      EXPECT_FALSE(got) << "ray " << i << " meets no ball";
+      continue;
+    }
+    ++compared;
+    const auto want = Metaballs(met, 0.5f, Kernel::kWyvill).intersect(ray);
+    ASSERT_EQ(bool(got), bool(want)) << "ray " << i << " (" << met.size() << " balls met)";
+    if (got) {
+      ++hits;
+      EXPECT_NEAR(got->t, want->t, 1e-5f * std::max(1.0f, want->t)) << "ray " << i;
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(hits, 300);
+  EXPECT_GT(segments, 900);
 }
 
 TEST(Metaballs, GlassBallRendersLikeTheGlassSphereItIs) {

@@ -65,6 +65,8 @@ class Bvh8 {
   void fill(const BvhTree& tree, const std::vector<uint32_t>& triangles, const TriangleMesh& mesh,
             const LeafPackets& leaf);
 
+  friend struct Bvh8Access;  // the tests' view of the arrays (tests/test_bvh.cpp)
+
   BvhTree::Array<Node> nodes_;
   BvhTree::Array<Packet> packets_;
   Bounds3 bounds_;
