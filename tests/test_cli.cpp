@@ -5,12 +5,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "kousen/accel/ray_batch.h"
 #include "kousen/image/image_io.h"
 
 namespace kousen {
@@ -199,31 +201,48 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   EXPECT_EQ(j["build_reps"], 3);
   EXPECT_GT(j["hits"], 300);  // the box fills much of the camera's view
   EXPECT_EQ(fs::file_size(hits), 16u + 1000 * 16);
+  // The same rays as occlusion queries (their tmax is +inf): occluded exactly where a closest
+  // hit was found, written as rays.md says (t = 0, prim 0xFFFFFFFE, u = v = 0).
+  const fs::path occluded = temp("kousen-cli-occluded.hits");
+  const CliRun o =
+      kousen("trace " + mesh + " " + rays.string() + " --occluded -o " + occluded.string());
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["hits"], j["hits"]);
+  const std::vector<HitRecord> closest = readHits(hits), answers = readHits(occluded);
+  ASSERT_EQ(answers.size(), closest.size());
+  for (size_t i = 0; i < answers.size(); ++i) {
+    const HitRecord& a = answers[i];
+    if (closest[i].prim == kMissPrim) {
+      EXPECT_TRUE(a.prim == kMissPrim && std::isinf(a.t) && a.u == 0 && a.v == 0) << "ray " << i;
+    } else {
+      EXPECT_TRUE(a.prim == kOccludedPrim && a.t == 0 && a.u == 0 && a.v == 0) << "ray " << i;
+    }
+  }
   EXPECT_EQ(kousen("trace " + mesh + " " + mesh).status, 2);  // not a rays file
   EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
 }
 
-// pbrt-v4 and Mitsuba 3 scenes render directly, and `kousen convert` writes a Kousen scene
+// A pbrt-v4 or Mitsuba 3 scene renders directly, and `kousen convert` writes a Kousen scene
 // (elsewhere: its file paths re-anchored) that renders the same image bit for bit.
-TEST(Cli, ImportedScenesRenderAndConvertToTheSameImage) {
-  std::vector<std::string> scenes = {KOUSEN_SOURCE_DIR "/scenes/pbrt/spheres.pbrt",
-                                     KOUSEN_SOURCE_DIR "/scenes/mitsuba/spheres.xml"};
-  const fs::path shared = KOUSEN_SOURCE_DIR "/../shared/data/bitterli/veach-mis/scene-v4.pbrt";
-  if (fs::is_regular_file(shared)) scenes.push_back(shared.string());  // with PLY files
+void expectConvertsToTheSameImage(const std::string& scene, const std::string& name) {
+  SCOPED_TRACE(scene);
   fs::create_directories(temp("kousen-converted"));
-  for (size_t k = 0; k < scenes.size(); ++k) {
-    SCOPED_TRACE(scenes[k]);
-    const fs::path json = temp("kousen-converted") / ("scene" + std::to_string(k) + ".json");
-    const CliRun converted = kousen("convert " + scenes[k] + " " + json.string());
-    ASSERT_EQ(converted.status, 0) << converted.err;
-    const std::string settings = " --width 24 --height 16 --spp 2 --threads 2 -q -o ";
-    const fs::path a = temp("kousen-pbrt-direct.pfm"), b = temp("kousen-pbrt-converted.pfm");
-    const CliRun direct = kousen("render " + scenes[k] + settings + a.string());
-    ASSERT_EQ(direct.status, 0) << direct.err;
-    const CliRun viaJson = kousen("render " + json.string() + settings + b.string());
-    ASSERT_EQ(viaJson.status, 0) << viaJson.err;
-    EXPECT_TRUE(readImage(a).pixels == readImage(b).pixels);
-  }
+  const fs::path json = temp("kousen-converted") / (name + ".json");
+  const CliRun converted = kousen("convert " + scene + " " + json.string());
+  ASSERT_EQ(converted.status, 0) << converted.err;
+  const std::string settings = " --width 24 --height 16 --spp 2 --threads 2 -q -o ";
+  const fs::path a = temp("kousen-" + name + "-direct.pfm"),
+                 b = temp("kousen-" + name + "-converted.pfm");
+  const CliRun direct = kousen("render " + scene + settings + a.string());
+  ASSERT_EQ(direct.status, 0) << direct.err;
+  const CliRun viaJson = kousen("render " + json.string() + settings + b.string());
+  ASSERT_EQ(viaJson.status, 0) << viaJson.err;
+  EXPECT_TRUE(readImage(a).pixels == readImage(b).pixels);
+}
+
+TEST(Cli, ImportedScenesRenderAndConvertToTheSameImage) {
+  expectConvertsToTheSameImage(KOUSEN_SOURCE_DIR "/scenes/pbrt/spheres.pbrt", "pbrt-spheres");
+  expectConvertsToTheSameImage(KOUSEN_SOURCE_DIR "/scenes/mitsuba/spheres.xml", "mitsuba-spheres");
   // A pbrt file that names a missing mesh: status 2, the file and line named.
   const fs::path bad = temp("kousen-missing-mesh.pbrt");
   std::ofstream(bad) << "WorldBegin\nShape \"plymesh\" \"string filename\" \"nowhere.ply\"\n";
@@ -231,6 +250,13 @@ TEST(Cli, ImportedScenesRenderAndConvertToTheSameImage) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("kousen-missing-mesh.pbrt:2: plymesh: cannot read"), std::string::npos)
       << r.err;
+}
+
+// The same with a real pbrt-v4 scene and its PLY meshes, from ../shared.
+TEST(Cli, ImportedSharedSceneRendersAndConvertsToTheSameImage) {
+  const fs::path scene = KOUSEN_SOURCE_DIR "/../shared/data/bitterli/veach-mis/scene-v4.pbrt";
+  if (!fs::is_regular_file(scene)) GTEST_SKIP() << "../shared/data is not present";
+  expectConvertsToTheSameImage(scene.string(), "veach-mis");
 }
 
 TEST(Cli, MemoryLimitRefusesBeforeAllocating) {

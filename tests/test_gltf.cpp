@@ -157,6 +157,30 @@ TEST(GltfReader, NodeHierarchyTransforms) {
   EXPECT_NEAR(v.z, 0, 1e-5);
 }
 
+// Normals go by the inverse transpose of the node's transform, so that they stay
+// perpendicular to the surface: a triangle in the plane x + y = 1 with normal (1, 1, 0),
+// stretched by 2 along x, lies in x/2 + y = 1, whose normal is (1/2, 1, 0).
+TEST(GltfReader, NodeTransformsTakeNormalsByTheInverseTranspose) {
+  Gltf g;
+  const int p = g.positions({1, 0, 0, 0, 1, 0, 1, 0, 1});
+  const float h = std::sqrt(0.5f);
+  const int n = g.add(bytesOf<float>({h, h, 0, h, h, 0, h, h, 0}), "VEC3", 5126, 3);
+  g.singleMesh({{"attributes", {{"POSITION", p}, {"NORMAL", n}}}},
+               {{"scale", {2, 1, 1}}, {"translation", {0, 0, 3}}});
+  const MeshFile m = read(g);
+  const TriangleMesh& t = *m.mesh;
+  ASSERT_EQ(t.normals.size(), 3u);
+  const Vec3 face = normalize(cross(t.positions[t.indices[1]] - t.positions[t.indices[0]],
+                                    t.positions[t.indices[2]] - t.positions[t.indices[0]]));
+  for (const Vec3& normal : t.normals) {
+    const Vec3 u = normalize(normal);
+    EXPECT_NEAR(u.x, 1 / std::sqrt(5.0f), 1e-6);
+    EXPECT_NEAR(u.y, 2 / std::sqrt(5.0f), 1e-6);
+    EXPECT_NEAR(u.z, 0, 1e-6);
+    EXPECT_NEAR(std::abs(dot(u, face)), 1, 1e-6);  // perpendicular to the moved triangle
+  }
+}
+
 // A mirroring node keeps the triangles' front side (glTF: clockwise under a negative
 // determinant), as TriangleMesh::apply does.
 TEST(GltfReader, MirroredNodesKeepTheFrontSide) {

@@ -16,10 +16,19 @@ fs::path writeTemp(const std::string& name, const std::string& bytes) {
   return test::writeTemp("obj-tests", name, bytes);
 }
 
+// The positions of triangle t's corners, in order.
+std::vector<Vec3> corners(const MeshFile& obj, size_t t) {
+  const auto& m = *obj.mesh;
+  return {m.positions[m.indices[3 * t]], m.positions[m.indices[3 * t + 1]],
+          m.positions[m.indices[3 * t + 2]]};
+}
+
 TEST(ObjReader, QuadIsFannedIntoTwoTrianglesWithSharedVertices) {
   const MeshFile obj =
       readObj(writeTemp("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
-  EXPECT_EQ(obj.mesh->triangleCount(), 2u);
+  ASSERT_EQ(obj.mesh->triangleCount(), 2u);
+  EXPECT_EQ(corners(obj, 0), (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}));
+  EXPECT_EQ(corners(obj, 1), (std::vector<Vec3>{{0, 0, 0}, {1, 1, 0}, {0, 1, 0}}));
   EXPECT_EQ(obj.mesh->positions.size(), 4u);
   EXPECT_TRUE(obj.mesh->normals.empty());
   EXPECT_TRUE(obj.mesh->uvs.empty());
@@ -30,7 +39,10 @@ TEST(ObjReader, PolygonsAreFannedFromTheirFirstVertex) {
   const MeshFile obj = readObj(
       writeTemp("pentagon.obj", "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 3 0\nv -1 1 0\nf 1 2 3 4 5\n"));
   ASSERT_EQ(obj.mesh->triangleCount(), 3u);
-  for (size_t t = 0; t < 3; ++t) EXPECT_EQ(obj.mesh->indices[3 * t], obj.mesh->indices[0]);
+  // (v0, vk, vk+1) for k = 1, 2, 3: the face order rays.md's prim indices count in.
+  EXPECT_EQ(corners(obj, 0), (std::vector<Vec3>{{0, 0, 0}, {2, 0, 0}, {3, 1, 0}}));
+  EXPECT_EQ(corners(obj, 1), (std::vector<Vec3>{{0, 0, 0}, {3, 1, 0}, {1, 3, 0}}));
+  EXPECT_EQ(corners(obj, 2), (std::vector<Vec3>{{0, 0, 0}, {1, 3, 0}, {-1, 1, 0}}));
 }
 
 TEST(ObjReader, MirroringTransformKeepsFaceNormalsOutward) {
@@ -42,10 +54,30 @@ TEST(ObjReader, MirroringTransformKeepsFaceNormalsOutward) {
   EXPECT_NEAR(si.ng.z, -1, 1e-6);
 }
 
-TEST(ObjReader, NegativeIndicesCountFromTheEnd) {
-  const MeshFile obj = readObj(writeTemp("neg.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n"));
-  ASSERT_EQ(obj.mesh->triangleCount(), 1u);
-  EXPECT_EQ(obj.mesh->positions[obj.mesh->indices[1]], Vec3(1, 0, 0));
+TEST(ObjReader, NegativeIndicesCountBackFromTheLastVertexSoFar) {
+  // −1 is the latest vertex defined before the face, whatever follows: read as absolute
+  // indices (or counted from the file's end) every face below would change.
+  const MeshFile obj = readObj(
+      writeTemp("neg.obj",
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 0 0\nv 6 0 0\nv 7 0 1\nf -3 -2 -1\n"
+                "f 1 -5 -1\nv 9 9 9\n"));
+  ASSERT_EQ(obj.mesh->triangleCount(), 3u);
+  EXPECT_EQ(corners(obj, 0), (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
+  EXPECT_EQ(corners(obj, 1), (std::vector<Vec3>{{5, 0, 0}, {6, 0, 0}, {7, 0, 1}}));
+  EXPECT_EQ(corners(obj, 2), (std::vector<Vec3>{{0, 0, 0}, {1, 0, 0}, {7, 0, 1}}));
+}
+
+TEST(ObjReader, NormalsAreUsedOnlyWhenEveryFaceHasThem) {
+  // One face with normals, one without: interpolating for some faces and not others would
+  // need a normal the file does not give, so the mesh is shaded by its face normals throughout.
+  const MeshFile mixed = readObj(writeTemp(
+      "mixed.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1 3 4\n"));
+  EXPECT_EQ(mixed.mesh->triangleCount(), 2u);
+  EXPECT_TRUE(mixed.mesh->normals.empty());
+  const MeshFile all = readObj(writeTemp(
+      "all.obj",
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n"));
+  EXPECT_EQ(all.mesh->normals.size(), all.mesh->positions.size());
 }
 
 TEST(ObjReader, NormalsAndUvsFollowTheirOwnIndices) {
