@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "kousen/scene/error.h"
+#include "kousen/scene/mesh_file.h"
 #include "kousen/scene/obj_reader.h"
 #include "test_util.h"
 
@@ -88,6 +89,37 @@ TEST(ObjReader, NormalsAndUvsFollowTheirOwnIndices) {
   ASSERT_EQ(obj.mesh->uvs.size(), 3u);
   EXPECT_EQ(obj.mesh->normals[0], Vec3(0, 0, 1));
   EXPECT_EQ(obj.mesh->uvs[obj.mesh->indices[1]].x, 1.0f);
+}
+
+// A folder of parts (the benchmark's dining room is one) is one mesh: the parts in file-name
+// order, each one's vertices and materials renumbered after the ones before, files of other
+// kinds ignored; normals kept only if every part has them.
+TEST(MeshFolder, PartsJoinInNameOrderRenumbered) {
+  const auto part = [](const std::string& folder, const std::string& name,
+                       const std::string& text) { test::writeTemp(folder, name, text); };
+  part("folder-a", "b.obj",
+       "mtllib b.mtl\nv 5 0 0\nv 6 0 0\nv 5 1 0\nvn 0 0 1\nusemtl red\nf 1//1 2//1 3//1\n");
+  part("folder-a", "b.mtl", "newmtl red\nKd 1 0 0\n");
+  part("folder-a", "a.obj",
+       "mtllib a.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\n"
+       "usemtl blue\nf 1//1 2//1 3//1 4//1\n");
+  part("folder-a", "a.mtl", "newmtl blue\nKd 0 0 1\n");
+  part("folder-a", "notes.txt", "not a mesh");
+  const MeshFile both = readMeshFile(test::tempDir("folder-a"));
+  ASSERT_EQ(both.mesh->triangleCount(), 3u);
+  EXPECT_EQ(both.mesh->positions[both.mesh->indices[0]], Vec3(0, 0, 0));  // a.obj first
+  EXPECT_EQ(both.mesh->positions[both.mesh->indices[6]], Vec3(5, 0, 0));  // then b.obj's
+  EXPECT_EQ(both.mesh->positions[both.mesh->indices[8]], Vec3(5, 1, 0));
+  ASSERT_EQ(both.materials.size(), 2u);
+  EXPECT_EQ(both.triangleMaterial, (std::vector<int>{0, 0, 1}));
+  EXPECT_EQ(both.materials[1].diffuse, Rgb(1, 0, 0));
+  EXPECT_EQ(both.mesh->normals.size(), both.mesh->positions.size());
+  // A third part without normals: none are kept (geometric normals throughout).
+  part("folder-a", "c.obj", "v 9 0 0\nv 9 1 0\nv 9 0 1\nf 1 2 3\n");
+  const MeshFile three = readMeshFile(test::tempDir("folder-a"));
+  EXPECT_EQ(three.mesh->triangleCount(), 4u);
+  EXPECT_TRUE(three.mesh->normals.empty());
+  EXPECT_THROW(readMeshFile(test::tempDir("folder-empty")), InputError);
 }
 
 TEST(ObjReader, MaterialsComeFromTheMtl) {
