@@ -12,6 +12,7 @@ add_executable(kousen_tests
   test_animated_transform.cpp
   test_sampler.cpp
   test_sampling.cpp
+  test_guided_cdf.cpp
   test_bsdf.cpp
   test_spherical_triangle.cpp
   test_filter.cpp

@@ -490,7 +490,7 @@ TEST(MeshShape, BottomLevelTreeAgreesWithTriangleByTriangle) {
     ++hits;
     expectSameHit(*a, reference, *b, triangleOf, i);
     // The index names the triangle that was hit: its surface lies at the hit point.
-    const SurfaceInteraction si = shape.surface(ray, *a);
+    const SurfaceInteraction si = shape.surface(ray, *a, true);
     EXPECT_LT(length(si.p - ray.at(a->t)), 1e-3f) << "ray " << i;
   }
   EXPECT_GT(hits, 2000);
@@ -790,7 +790,7 @@ TEST(Instance, AgreesWithTransformedCopiesTriangleByTriangle) {
     if (!a) continue;
     ++hits;
     EXPECT_NEAR(a->shapeHit.t, b->shapeHit.t, 1e-4f * b->shapeHit.t) << "ray " << i;
-    const SurfaceInteraction sa = a->surface(ray), sb = b->surface(ray);
+    const SurfaceInteraction sa = a->surface(ray, true), sb = b->surface(ray, true);
     EXPECT_LT(length(sa.p - sb.p), 1e-4f * (1 + length(sb.p))) << "ray " << i;
     EXPECT_GT(dot(sa.ng, sb.ng), 0.9999f) << "ray " << i;  // orientation kept, mirrored too
     EXPECT_GT(dot(sa.ns, sb.ns), 0.999f) << "ray " << i;

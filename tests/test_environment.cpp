@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <vector>
 
 #include "kousen/image/image_io.h"
 #include "kousen/light/environment.h"
@@ -88,6 +90,42 @@ TEST(EnvironmentMap, SamplingDensityIsNormalizedAndConsistent) {
     EXPECT_EQ(es.radiance, env.radiance(es.wi));
   }
   EXPECT_EQ(env.radiance({0, 1, 0}), Rgb(0.2f));  // scaled by 2
+}
+
+// Texels are drawn in proportion to luminance × sin θ at their centre: a χ² test of the texels
+// that samples land in (found from the direction here, by atan2 and acos) against those
+// probabilities, computed here from the image.
+TEST(EnvironmentMap, SamplesFallInTexelsByTheirProbability) {
+  const int w = 16, h = 8;
+  Image img(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      img.at(x, y) = Rgb{0.2f + 0.1f * float(x) + (x == 11 && y == 2 ? 20.0f : 0.0f), 0.5f, 0.1f};
+  const EnvironmentMap env(img, 1);
+  const double pi = std::numbers::pi;
+  std::vector<double> expected(size_t(w) * h);
+  double total = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      total += expected[size_t(y) * w + x] =
+          double(luminance(img.at(x, y))) * std::sin(pi * (y + 0.5) / h);
+  const int n = 1 << 17;
+  std::vector<int> counts(expected.size());
+  for (int i = 0; i < n; ++i) {
+    Sampler s(3, uint32_t(i));
+    const Vec3 d = env.sample(s.get2D()).wi;
+    const double theta = std::acos(std::clamp(double(d.y), -1.0, 1.0));
+    const double phi = std::atan2(double(d.x), -double(d.z)) + pi;
+    const int y = std::min(h - 1, int(theta / pi * h)),
+              x = std::min(w - 1, int(phi / (2 * pi) * w));
+    ++counts[size_t(y) * w + x];
+  }
+  double x2 = 0;
+  for (size_t i = 0; i < counts.size(); ++i) {
+    const double e = expected[i] / total * n;
+    x2 += (counts[i] - e) * (counts[i] - e) / e;
+  }
+  EXPECT_LT(x2, 195);  // 127 degrees of freedom: exceeded with probability 1e-4 by chance
 }
 
 // A Lambertian plane of albedo a under a uniform sky of radiance L: irradiance π·L, radiance

@@ -75,7 +75,7 @@ TEST_P(SingleBall, IsExactlyASphere) {
     if (!a) continue;
     ++hits;
     EXPECT_NEAR(a->t, b->t, 1e-5f * b->t) << "ray " << i;
-    const Vec3 na = blob.surface(ray, *a).ng, nb = sphere.surface(ray, *b).ng;
+    const Vec3 na = blob.surface(ray, *a, true).ng, nb = sphere.surface(ray, *b, true).ng;
     EXPECT_NEAR(dot(na, nb), 1, 1e-5) << "ray " << i;
   }
   EXPECT_GT(hits, 5000);
@@ -89,7 +89,7 @@ TEST_P(SingleBall, RayFromInsideExitsAtTheSurface) {
     const auto h = blob.intersect({ball.center, d});
     ASSERT_TRUE(h);
     EXPECT_NEAR(h->t, r, 1e-5 * r);
-    EXPECT_GT(dot(blob.surface({ball.center, d}, *h).ng, d), 0.999f);  // outward
+    EXPECT_GT(dot(blob.surface({ball.center, d}, *h, true).ng, d), 0.999f);  // outward
   }
 }
 

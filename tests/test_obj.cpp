@@ -51,7 +51,7 @@ TEST(ObjReader, MirroringTransformKeepsFaceNormalsOutward) {
   obj.mesh->apply(Transform::scale({1, 1, -1}));  // mirrored: the outside is now −z
   Triangle tri(obj.mesh, 0);
   const Ray ray{{0.2f, 0.2f, -1}, {0, 0, 1}};
-  const auto si = tri.surface(ray, *tri.intersect(ray));
+  const auto si = tri.surface(ray, *tri.intersect(ray), true);
   EXPECT_NEAR(si.ng.z, -1, 1e-6);
 }
 

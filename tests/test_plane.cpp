@@ -11,7 +11,7 @@ TEST(Plane, HitAtKnownT) {
   auto h = p.intersect(ray);
   ASSERT_TRUE(h);
   EXPECT_FLOAT_EQ(h->t, 2.0f);
-  const auto si = p.surface(ray, *h);
+  const auto si = p.surface(ray, *h, true);
   EXPECT_FLOAT_EQ(si.p.y, -1.0f);
   EXPECT_FLOAT_EQ(si.ng.y, 1.0f);
 }

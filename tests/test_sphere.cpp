@@ -27,7 +27,7 @@ TEST(Sphere, HitFromOutsideAtTheNearRoot) {
   auto h = s.intersect({{0, 0, 0}, {0, 0, -1}});
   ASSERT_TRUE(h);
   EXPECT_FLOAT_EQ(h->t, 4.0f);
-  const auto si = s.surface({{0, 0, 0}, {0, 0, -1}}, *h);
+  const auto si = s.surface({{0, 0, 0}, {0, 0, -1}}, *h, true);
   EXPECT_NEAR(si.p.z, -4.0f, 1e-6);
   EXPECT_NEAR(si.ng.z, 1.0f, 1e-6);  // N = P − Pc points back at the eye
 }

@@ -75,7 +75,7 @@ TEST(Triangle, InterpolatesVertexNormalsAndUvs) {
   const Ray ray{{0.25f, 0.5f, 1}, {0, 0, -1}};
   auto h = tri.intersect(ray);
   ASSERT_TRUE(h);
-  const SurfaceInteraction si = tri.surface(ray, *h);
+  const SurfaceInteraction si = tri.surface(ray, *h, true);
   const Vec3 expected =
       normalize(Vec3{0.25f, 0.5f, 1});  // 0.25·(0,0,1) + 0.25·(1,0,1) + 0.5·(0,1,1)
   EXPECT_NEAR(si.ns.x, expected.x, 1e-6);

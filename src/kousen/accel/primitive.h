@@ -19,8 +19,9 @@ struct Hit {
   ShapeHit shapeHit{kInfinity};
   const Primitive* primitive = nullptr;
 
-  SurfaceInteraction surface(const Ray& ray) const {
-    SurfaceInteraction si = primitive->shape->surface(ray, shapeHit);
+  // `uv`: whether the texture coordinates are needed (Material::usesUv).
+  SurfaceInteraction surface(const Ray& ray, bool uv) const {
+    SurfaceInteraction si = primitive->shape->surface(ray, shapeHit, uv);
     si.time = ray.time;
     return si;
   }

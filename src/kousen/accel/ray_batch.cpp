@@ -169,7 +169,7 @@ std::vector<RayRecord> makeBatch(const MeshShape& mesh, BatchKind kind, size_t c
     const Ray r = primary(i, pass);
     const auto hit = mesh.intersect(r);
     if (!hit) continue;
-    SurfaceInteraction si = mesh.surface(r, *hit);
+    SurfaceInteraction si = mesh.surface(r, *hit, false);
     si.ng = faceForward(si.ng, -r.d);
     if (kind == BatchKind::kShadow) {
       const Ray s = spawnRayTo(si, light);

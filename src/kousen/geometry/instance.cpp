@@ -38,8 +38,8 @@ void Instance::extendBounds(const Transform& toWorld, float pad) {
   }
 }
 
-SurfaceInteraction Instance::surface(const Ray& ray, const ShapeHit& hit) const {
-  SurfaceInteraction local = shape_.surface(toLocal(ray), hit);
+SurfaceInteraction Instance::surface(const Ray& ray, const ShapeHit& hit, bool uv) const {
+  SurfaceInteraction local = shape_.surface(toLocal(ray), hit, uv);
   SurfaceInteraction si = local;
   const Transform toWorld = toWorldAt(ray.time);
   si.p = toWorld.point(local.p, local.pError, &si.pError);

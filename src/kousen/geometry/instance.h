@@ -23,7 +23,7 @@ class Instance final : public Shape {
     return shape_.intersect(toLocal(ray));
   }
   bool occluded(const Ray& ray) const override { return shape_.occluded(toLocal(ray)); }
-  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const override;
+  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit, bool uv) const override;
   Bounds3 bounds() const override { return bounds_; }
 
  private:

@@ -17,7 +17,7 @@ class MeshShape final : public Shape {
 
   std::optional<ShapeHit> intersect(const Ray& ray) const override { return tree_.intersect(ray); }
   bool occluded(const Ray& ray) const override { return tree_.occluded(ray); }
-  SurfaceInteraction surface(const Ray&, const ShapeHit& hit) const override {
+  SurfaceInteraction surface(const Ray&, const ShapeHit& hit, bool) const override {
     return triangleSurface(*mesh_, hit.index, hit);
   }
   Bounds3 bounds() const override { return bounds_; }

@@ -203,7 +203,7 @@ std::optional<ShapeHit> Metaballs::intersect(const Ray& ray) const {
   return std::nullopt;
 }
 
-SurfaceInteraction Metaballs::surface(const Ray& ray, const ShapeHit& hit) const {
+SurfaceInteraction Metaballs::surface(const Ray& ray, const ShapeHit& hit, bool) const {
   SurfaceInteraction si;
   si.p = ray.at(hit.t);
   si.pError = gamma(8) * (abs(ray.o) + abs(ray.d * hit.t));

@@ -31,7 +31,7 @@ class Metaballs final : public Shape {
   // interval ends are searched in order with exact root isolation (math/polynomial.h).
   std::optional<ShapeHit> intersect(const Ray& ray) const override;
   // Normal N = −∇F/|∇F|, analytic.
-  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const override;
+  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit, bool uv) const override;
   Bounds3 bounds() const override { return bounds_; }
 
   // The field and its gradient at a point, in double precision (also for tests).

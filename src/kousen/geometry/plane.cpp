@@ -24,7 +24,7 @@ std::optional<ShapeHit> Plane::intersect(const Ray& ray) const {
   return ShapeHit{t};
 }
 
-SurfaceInteraction Plane::surface(const Ray& ray, const ShapeHit& hit) const {
+SurfaceInteraction Plane::surface(const Ray& ray, const ShapeHit& hit, bool) const {
   Vec3 p = ray.at(hit.t);
   p -= normal_ * dot(p - point_, normal_);  // project onto the plane
   SurfaceInteraction si;

@@ -10,7 +10,7 @@ class Plane final : public Shape {
   Plane(const Vec3& point, const Vec3& normal);
 
   std::optional<ShapeHit> intersect(const Ray& ray) const override;
-  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const override;
+  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit, bool uv) const override;
   Bounds3 bounds() const override { return Bounds3::infinite(); }
 
  private:

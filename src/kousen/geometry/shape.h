@@ -44,7 +44,9 @@ class Shape {
   virtual std::optional<ShapeHit> intersect(const Ray& ray) const = 0;
   // Whether anything of the shape lies in (0, ray.tMax): may stop at the first hit found.
   virtual bool occluded(const Ray& ray) const { return bool(intersect(ray)); }
-  virtual SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const = 0;
+  // `uv` says whether the texture coordinates are needed (a texture reads them): a sphere's
+  // cost an arc tangent and an arc cosine, which most materials would throw away.
+  virtual SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit, bool uv) const = 0;
   // Infinite for unbounded shapes (planes).
   virtual Bounds3 bounds() const = 0;
 

@@ -36,7 +36,7 @@ std::optional<ShapeHit> Sphere::intersect(const Ray& ray) const {
   return ShapeHit{t};
 }
 
-SurfaceInteraction Sphere::surface(const Ray& ray, const ShapeHit& hit) const {
+SurfaceInteraction Sphere::surface(const Ray& ray, const ShapeHit& hit, bool uv) const {
   const Vec3 center = centerAt(ray.time);
   Vec3 local = ray.at(hit.t) - center;
   local *= radius_ / length(local);  // re-project onto the surface: error is then a few ulps
@@ -44,6 +44,7 @@ SurfaceInteraction Sphere::surface(const Ray& ray, const ShapeHit& hit) const {
   si.p = center + local;
   si.pError = gamma(5) * abs(local) + gamma(2) * (abs(center) + abs(local));
   si.ng = si.ns = local / radius_;  // the lecture's N = P − Pc, normalized
+  if (!uv) return si;
   // Spherical coordinates as texture coordinates: u around the y axis, v from the south pole.
   const float phi = std::atan2(local.z, local.x);
   const float theta = std::acos(std::clamp(local.y / radius_, -1.0f, 1.0f));

@@ -13,7 +13,7 @@ class Sphere final : public Shape {
       : center_(center), motion_(centerEnd - center), radius_(radius) {}
 
   std::optional<ShapeHit> intersect(const Ray& ray) const override;
-  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit) const override;
+  SurfaceInteraction surface(const Ray& ray, const ShapeHit& hit, bool uv) const override;
   Bounds3 bounds() const override;
   // A moving sphere is not sampled as a light (it still glows where rays hit it).
   uint32_t sampledParts() const override { return moves() ? 0 : 1; }

@@ -77,7 +77,7 @@ class Triangle final : public Shape {
       : mesh_(std::move(mesh)), index_(index) {}
 
   std::optional<ShapeHit> intersect(const Ray& ray) const override;
-  SurfaceInteraction surface(const Ray&, const ShapeHit& hit) const override {
+  SurfaceInteraction surface(const Ray&, const ShapeHit& hit, bool) const override {
     return triangleSurface(*mesh_, index_, hit);
   }
   Bounds3 bounds() const override;

@@ -10,6 +10,7 @@ namespace kousen {
 
 Emitters::Emitters(const Aggregate& aggregate) {
   double total = 0;
+  std::vector<float> cdf;
   for (const Primitive* p : aggregate.primitives()) {
     const uint32_t parts = p->shape->sampledParts();
     for (uint32_t k = 0; k < parts; ++k) {
@@ -22,11 +23,12 @@ Emitters::Emitters(const Aggregate& aggregate) {
       if (const auto& v = em.triangle)
         em.normal = normalize(cross((*v)[1] - (*v)[0], (*v)[2] - (*v)[0]));
       total += double(luminance(m->emission)) * area;
-      cdf_.push_back(float(total));
+      cdf.push_back(float(total));
     }
   }
-  for (float& c : cdf_) c = float(c / total);
-  if (!cdf_.empty()) cdf_.back() = 1;
+  for (float& c : cdf) c = float(c / total);
+  if (!cdf.empty()) cdf.back() = 1;
+  cdf_ = GuidedCdf(std::move(cdf));
 }
 
 double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
@@ -60,13 +62,9 @@ std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, const Vec2& u
   if (emitters_.empty()) return std::nullopt;
   const bool reuse = !usesChoice();
   const float x = reuse ? u.x : uChoice;
-  const uint32_t e = uint32_t(std::min<size_t>(
-      size_t(std::upper_bound(cdf_.begin(), cdf_.end(), x) - cdf_.begin()), cdf_.size() - 1));
+  const uint32_t e = cdf_.find(x);
   Vec2 uArea = u;
-  if (reuse) {
-    const float lo = e ? cdf_[e - 1] : 0;
-    uArea.x = std::clamp((x - lo) / choice(e), 0.0f, 0.99999994f);
-  }
+  if (reuse) uArea.x = std::clamp((x - cdf_.lower(e)) / choice(e), 0.0f, 0.99999994f);
   const Emitter& em = emitters_[e];
   std::array<Vec3, 3> corners;
   if (const double omega = sampledSolidAngle(em, from, &corners); omega > 0) {

@@ -6,6 +6,7 @@
 
 #include "kousen/accel/aggregate.h"
 #include "kousen/material/material.h"
+#include "kousen/math/guided_cdf.h"
 
 namespace kousen {
 
@@ -53,13 +54,13 @@ class Emitters {
   // 0 when by area.
   static double sampledSolidAngle(const Emitter& em, const Vec3& from,
                                   std::array<Vec3, 3>* directions = nullptr);
-  float choice(uint32_t e) const { return cdf_[e] - (e ? cdf_[e - 1] : 0); }
+  float choice(uint32_t e) const { return cdf_[e] - cdf_.lower(e); }
 
   // Up to this many, u.x chooses: 24-bit uniform values keep at least 18 bits after rescaling
   // to one of 64 equal shares.
   static constexpr size_t kReuseUpTo = 64;
   std::vector<Emitter> emitters_;
-  std::vector<float> cdf_;  // of the emitters' power, cdf_.back() = 1
+  GuidedCdf cdf_;  // of the emitters' power, ending at 1
   std::unordered_map<const Primitive*, std::unordered_map<uint32_t, uint32_t>> index_;
 };
 

@@ -4,17 +4,19 @@
 #include <cmath>
 #include <numbers>
 
+#include "kousen/math/cos_sin.h"
+
 namespace kousen {
 
 namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-// The index i with cdf[i−1] ≤ u < cdf[i] (cdf ascending to 1), and u rescaled into [0, 1)
-// within that interval for reuse.
-size_t pick(const float* cdf, size_t n, float* u) {
-  const size_t i = std::min<size_t>(size_t(std::upper_bound(cdf, cdf + n, *u) - cdf), n - 1);
-  const float lo = i ? cdf[i - 1] : 0, hi = cdf[i];
+// The entry i with cdf[i−1] ≤ u < cdf[i], and u rescaled into [0, 1) within that interval for
+// reuse.
+size_t pick(const GuidedCdf& cdf, float* u) {
+  const size_t i = cdf.find(*u);
+  const float lo = cdf.lower(i), hi = cdf[i];
   *u = hi > lo ? std::min((*u - lo) / (hi - lo), 0.99999994f) : 0.5f;
   return i;
 }
@@ -24,8 +26,6 @@ size_t pick(const float* cdf, size_t n, float* u) {
 EnvironmentMap::EnvironmentMap(Image image, float scale) : image_(std::move(image)), scale_(scale) {
   const int w = image_.width, h = image_.height;
   texelPdf_.resize(size_t(w) * h);
-  cdf_.resize(size_t(w) * h);
-  rowCdf_.resize(h);
   // Sums in double, normalized before they become floats: a float EXR may hold values near
   // FLT_MAX, whose sums a float could not represent.
   std::vector<double> weight(size_t(w) * h), rowSum(h);
@@ -40,18 +40,23 @@ EnvironmentMap::EnvironmentMap(Image image, float scale) : image_(std::move(imag
     total += rowSum[y];
   }
   double rows = 0;
+  std::vector<float> rowCdf(h);
+  columns_.reserve(h);
   for (int y = 0; y < h; ++y) {
     double run = 0;
+    std::vector<float> cdf(w);
     for (int x = 0; x < w; ++x) {
       const size_t i = size_t(y) * w + x;
       run += weight[i];
-      cdf_[i] = rowSum[y] > 0 ? float(run / rowSum[y]) : float(x + 1) / float(w);
+      cdf[x] = rowSum[y] > 0 ? float(run / rowSum[y]) : float(x + 1) / float(w);
       texelPdf_[i] = total > 0 ? float(weight[i] / total) : 1.0f / float(size_t(w) * h);
     }
+    columns_.emplace_back(std::move(cdf));
     rows += rowSum[y];
-    rowCdf_[y] = total > 0 ? float(rows / total) : float(y + 1) / float(h);
+    rowCdf[y] = total > 0 ? float(rows / total) : float(y + 1) / float(h);
   }
-  rowCdf_.back() = 1;
+  rowCdf.back() = 1;
+  rows_ = GuidedCdf(std::move(rowCdf));
 }
 
 void EnvironmentMap::texel(const Vec3& d, int* x, int* y) const {
@@ -63,38 +68,34 @@ void EnvironmentMap::texel(const Vec3& d, int* x, int* y) const {
   *y = std::clamp(int(v * float(image_.height)), 0, image_.height - 1);
 }
 
-Rgb EnvironmentMap::radiance(const Vec3& direction) const {
-  int x, y;
-  texel(direction, &x, &y);
-  const Rgb c = image_.at(x, y);
-  return isFinite(c) ? c * scale_ : Rgb{0.0f};
-}
-
 EnvironmentMap::Sample EnvironmentMap::sample(const Vec2& uv) const {
   const int w = image_.width, h = image_.height;
   float v = uv.x, u = uv.y;
-  const size_t y = pick(rowCdf_.data(), size_t(h), &v);
-  const size_t x = pick(&cdf_[y * size_t(w)], size_t(w), &u);
-  // A uniform point within the texel (the rescaled remainders of u and v).
-  const float theta = kPi * (float(y) + v) / float(h),
-              phi = 2 * kPi * (float(x) + u) / float(w) - kPi;
-  const float sinTheta = std::sin(theta);
-  const Vec3 wi{sinTheta * std::sin(phi), std::cos(theta), -sinTheta * std::cos(phi)};
+  const size_t y = pick(rows_, &v);
+  const size_t x = pick(columns_[y], &u);
+  // A uniform point within the texel (the rescaled remainders of u and v): θ = π(y + v)/h and
+  // φ + π = 2π(x + u)/w, whose cosines and sines cosSinTurn gives without libm.
+  const Vec2 theta = cosSinTurn((float(y) + v) / float(2 * h));
+  const Vec2 phiTurned = cosSinTurn((float(x) + u) / float(w));  // (−cos φ, −sin φ)
+  const float sinTheta = theta.y;
+  const Vec3 wi{-sinTheta * phiTurned.y, theta.x, sinTheta * phiTurned.x};
   const float p = texelPdf_[y * size_t(w) + x];
   const float pdf = sinTheta > 0 ? p * float(w) * float(h) / (2 * kPi * kPi * sinTheta) : 0;
   const Rgb c = image_.at(int(x), int(y));
   return {wi, isFinite(c) ? c * scale_ : Rgb{0.0f}, pdf};
 }
 
-float EnvironmentMap::pdf(const Vec3& direction) const {
+EnvironmentMap::Lookup EnvironmentMap::lookup(const Vec3& direction) const {
   int x, y;
   texel(direction, &x, &y);
   const Vec3 n = normalize(direction);
   // From x and z rather than as √(1 − y²), which cancels near the poles.
   const float sinTheta = std::sqrt(n.x * n.x + n.z * n.z);
   const float p = texelPdf_[size_t(y) * image_.width + x];
-  return sinTheta > 0 ? p * float(image_.width) * float(image_.height) / (2 * kPi * kPi * sinTheta)
-                      : 0;
+  const Rgb c = image_.at(x, y);
+  return {isFinite(c) ? c * scale_ : Rgb{0.0f},
+          sinTheta > 0 ? p * float(image_.width) * float(image_.height) / (2 * kPi * kPi * sinTheta)
+                       : 0};
 }
 
 namespace {

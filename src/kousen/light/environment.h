@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "kousen/image/image.h"
+#include "kousen/math/guided_cdf.h"
 #include "kousen/math/transform.h"
 #include "kousen/math/vec.h"
 
@@ -16,14 +17,20 @@ class EnvironmentMap {
  public:
   EnvironmentMap(Image image, float scale);
 
-  Rgb radiance(const Vec3& direction) const;  // direction need not be unit
+  Rgb radiance(const Vec3& direction) const { return lookup(direction).radiance; }
+  float pdf(const Vec3& direction) const { return lookup(direction).pdf; }  // of sample()
+  // Both at once, for a ray that escapes (direction need not be unit).
+  struct Lookup {
+    Rgb radiance;
+    float pdf;
+  };
+  Lookup lookup(const Vec3& direction) const;
   struct Sample {
     Vec3 wi;  // unit, towards the environment
     Rgb radiance;
     float pdf;  // solid angle
   };
   Sample sample(const Vec2& u) const;
-  float pdf(const Vec3& direction) const;  // of sample() drawing it
 
  private:
   // The texel a direction falls in, and its polar angle's sine.
@@ -31,9 +38,9 @@ class EnvironmentMap {
 
   Image image_;
   float scale_;
-  std::vector<float> rowCdf_;    // marginal over rows
-  std::vector<float> cdf_;       // per row, conditional over its columns (width entries each)
-  std::vector<float> texelPdf_;  // discrete probability of each texel
+  GuidedCdf rows_;                  // marginal over rows
+  std::vector<GuidedCdf> columns_;  // per row, conditional over its columns
+  std::vector<float> texelPdf_;     // discrete probability of each texel
 };
 
 // How an environment image covers the sphere: Kousen's equirectangular layout above, or

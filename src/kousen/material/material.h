@@ -58,6 +58,7 @@ struct Material {
     return {fresnelConductor(cosI, eta.x, k.x), fresnelConductor(cosI, eta.y, k.y),
             fresnelConductor(cosI, eta.z, k.z)};
   }
+  bool usesUv() const { return texture != nullptr; }  // whether shading reads texture coordinates
   Rgb diffuseAt(const Vec2& uv) const { return texture ? texture->evaluate(uv) : diffuse; }
   Rgb ambientAt(const Vec2& uv) const {
     return texture && ambientFollowsDiffuse ? texture->evaluate(uv) : ambient;

@@ -25,11 +25,11 @@ Rgb AovIntegrator::li(const Ray& ray, Sampler&, RayCounts& counts) const {
     case Aov::kDepth:
       return Rgb{hit->shapeHit.t * length(ray.d)};
     case Aov::kAlbedo:
-      return hit->material()->diffuseAt(hit->surface(ray).uv);
+      return hit->material()->diffuseAt(hit->surface(ray, true).uv);
     case Aov::kNormal:
-      return hit->surface(ray).ns;
+      return hit->surface(ray, false).ns;
     case Aov::kUv: {
-      const Vec2 uv = hit->surface(ray).uv;
+      const Vec2 uv = hit->surface(ray, true).uv;
       return {uv.x, uv.y, 0};
     }
   }

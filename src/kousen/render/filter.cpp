@@ -55,23 +55,23 @@ PixelFilter::PixelFilter(Kind kind, float radius) : kind_(kind), radius_(radius)
   if (isPixelBox()) return;
   // Tabulate |f₁| by bins (midpoint values), for sampling by the inverse of its CDF.
   double absSum = 0, sum = 0;
-  cdf_.resize(kBins);
+  std::vector<float> cdf(kBins);
   for (int i = 0; i < kBins; ++i) {
     const float x = -radius_ + (i + 0.5f) * (2 * radius_ / kBins);
     const double f = evaluate1D(x);
     absSum += std::abs(f);
     sum += f;
-    cdf_[i] = float(absSum);
+    cdf[i] = float(absSum);
   }
-  for (float& c : cdf_) c = float(c / absSum);
-  cdf_.back() = 1;
+  for (float& c : cdf) c = float(c / absSum);
+  cdf.back() = 1;
+  cdf_ = GuidedCdf(std::move(cdf));
   weightScale_ = float(absSum / sum);
 }
 
 float PixelFilter::sample1D(float u, float* sign) const {
-  const int bin = int(std::min<std::ptrdiff_t>(
-      std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin(), kBins - 1));
-  const float lo = bin ? cdf_[bin - 1] : 0, hi = cdf_[bin];
+  const int bin = int(cdf_.find(u));
+  const float lo = cdf_.lower(bin), hi = cdf_[bin];
   const float within = hi > lo ? (u - lo) / (hi - lo) : 0.5f;
   const float x = -radius_ + (bin + within) * (2 * radius_ / kBins);
   *sign = evaluate1D(-radius_ + (bin + 0.5f) * (2 * radius_ / kBins)) < 0 ? -1.0f : 1.0f;

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "kousen/math/guided_cdf.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {
@@ -37,8 +38,8 @@ class PixelFilter {
 
   Kind kind_;
   float radius_;
-  float weightScale_ = 1;   // ∫|f₁| / ∫f₁
-  std::vector<float> cdf_;  // of |f₁| over equal bins of [−radius, radius]
+  float weightScale_ = 1;  // ∫|f₁| / ∫f₁
+  GuidedCdf cdf_;          // of |f₁| over equal bins of [−radius, radius]
 };
 
 }  // namespace kousen

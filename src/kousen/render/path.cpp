@@ -83,16 +83,21 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
   for (int depth = 0;; ++depth) {
     const auto hit = scene_.aggregate->intersect(ray);
     if (!hit) {
+      if (!scene_.environment) {
+        radiance += beta * scene_.background;
+        break;
+      }
       // The environment is light-sampled too: weigh its BSDF-found share as for emitters.
+      const EnvironmentMap::Lookup env = scene_.environment->lookup(ray.d);
       float weight = 1;
-      if (!delta && scene_.environment && strategy_ == Strategy::kLightOnly) weight = 0;
-      if (!delta && scene_.environment && strategy_ == Strategy::kMis)
-        weight = powerHeuristic(bsdfPdf, environmentChoice() * scene_.environment->pdf(ray.d));
-      radiance += beta * scene_.escaped(ray.d) * weight;
+      if (!delta && strategy_ == Strategy::kLightOnly) weight = 0;
+      if (!delta && strategy_ == Strategy::kMis)
+        weight = powerHeuristic(bsdfPdf, environmentChoice() * env.pdf);
+      radiance += beta * env.radiance * weight;
       break;
     }
-    const SurfaceInteraction si = hit->surface(ray);
     const Material& m = *hit->material();
+    const SurfaceInteraction si = hit->surface(ray, m.usesUv());
     if (const Rgb le = m.emitted(si.ng, -ray.d); maxComponent(le) > 0) {
       float weight = 1;
       if (!delta && strategy_ == Strategy::kLightOnly)

@@ -35,7 +35,7 @@ Rgb WhittedIntegrator::transmittance(Ray ray, const Vec3* lightPosition, RayCoun
     if (!hit) return t;
     t *= hit->material()->shadowFilter();
     if (maxComponent(t) <= 0) return Rgb{0.0f};
-    const SurfaceInteraction si = hit->surface(ray);
+    const SurfaceInteraction si = hit->surface(ray, false);
     ray = lightPosition ? spawnRayTo(si, *lightPosition) : spawnRay(si, ray.d);
     if (lightPosition) ray.tMax = std::min(ray.tMax, end);
   }
@@ -90,8 +90,8 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
                              Sampler& sampler, RayCounts& counts) const {
   const auto hit = scene_.aggregate->intersect(ray);
   if (!hit) return scene_.escaped(ray.d);
-  const SurfaceInteraction si = hit->surface(ray);
   const Material& m = *hit->material();
+  const SurfaceInteraction si = hit->surface(ray, m.usesUv());
   const Vec3 d = normalize(ray.d);
   const Vec3 toEye = -d;
   const Vec3 n = faceForward(si.ns, toEye);  // shade the side the ray sees
