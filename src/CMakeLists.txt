@@ -13,6 +13,7 @@ add_library(kousen_core
   kousen/accel/bvh_tree.cpp
   kousen/accel/bvh.cpp
   kousen/accel/bvh8.cpp
+  kousen/accel/bvh8_build.cpp
   kousen/accel/ray_batch.cpp
   kousen/camera/camera.cpp
   kousen/light/light.cpp

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -26,17 +28,82 @@ namespace kousen {
 struct Bvh8Access {
   static const auto& nodes(const Bvh8& b) { return b.nodes_; }
   static const auto& packets(const Bvh8& b) { return b.packets_; }
+  static const auto& spheres(const Bvh8& b) { return b.spheres_; }
+  static const auto& shapes(const Bvh8& b) { return b.shapes_; }
 };
 
 namespace {
 
-// Random spheres and triangles (and a plane) in a box, owned here.
+bool inside(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
+}
+
+// The eight-wide tree walked from its root: every node reached once, every slot's box inside
+// its parent's, an unused slot an empty box (never entered), no reference back to the root,
+// and every packet of every kind (every entry of a shape leaf) in exactly one leaf, for which
+// `leaf(kind, packet, lo, hi)` is called with the leaf's box.
+void walkTree(const Bvh8& bvh,
+              const std::function<void(Bvh8::Kind, uint32_t, const Vec3&, const Vec3&)>& leaf) {
+  const auto& nodes = Bvh8Access::nodes(bvh);
+  ASSERT_FALSE(nodes.empty());
+  std::vector<int> nodeSeen(nodes.size());
+  std::vector<int> packetSeen[3] = {std::vector<int>(Bvh8Access::packets(bvh).size()),
+                                    std::vector<int>(Bvh8Access::spheres(bvh).size()),
+                                    std::vector<int>(Bvh8Access::shapes(bvh).size())};
+  struct Pending {
+    int32_t ref;
+    Vec3 lo, hi;
+  };
+  std::vector<Pending> pending = {{0, bvh.bounds().lo, bvh.bounds().hi}};
+  while (!pending.empty()) {
+    const Pending at = pending.back();
+    pending.pop_back();
+    ASSERT_EQ(size_t(at.ref) * 8 % sizeof(Bvh8::Node), 0u);
+    const size_t index = size_t(at.ref) * 8 / sizeof(Bvh8::Node);
+    ASSERT_LT(index, nodes.size());
+    ++nodeSeen[index];
+    const Bvh8::Node& n = nodes[index];
+    for (int s = 0; s < 8; ++s) {
+      const Vec3 lo{n.bounds[0][s], n.bounds[1][s], n.bounds[2][s]},
+          hi{n.bounds[3][s], n.bounds[4][s], n.bounds[5][s]};
+      if (!(lo.x <= hi.x)) {
+        EXPECT_TRUE(lo.x > hi.x && lo.y > hi.y && lo.z > hi.z) << "node " << index;
+        EXPECT_EQ(n.child[s], 0) << "node " << index << " slot " << s;
+        continue;
+      }
+      EXPECT_TRUE(inside(lo, at.lo, at.hi) && inside(hi, at.lo, at.hi)) << "node " << index;
+      if (n.child[s] >= 0) {
+        EXPECT_NE(n.child[s], 0) << "the root as a child";
+        pending.push_back({n.child[s], lo, hi});
+        continue;
+      }
+      const uint32_t code = ~uint32_t(n.child[s]), first = code >> 6, count = code & 15;
+      const uint32_t kind = (code >> 4) & 3;
+      ASSERT_LT(kind, 3u);
+      EXPECT_GE(count, 1u);
+      ASSERT_LE(first + count, packetSeen[kind].size());
+      for (uint32_t k = first; k < first + count; ++k) {
+        ++packetSeen[kind][k];
+        leaf(Bvh8::Kind(kind), k, lo, hi);
+      }
+    }
+  }
+  for (size_t i = 0; i < nodes.size(); ++i) EXPECT_EQ(nodeSeen[i], 1) << "node " << i;
+  for (const auto& seen : packetSeen)
+    for (size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(seen[k], 1) << "packet " << k;
+}
+
+// Random spheres and triangles (and a plane) in a box, owned here: the triangles each a shape
+// of its own (Triangle, tested through its intersect from the tree's leaves), or all one mesh
+// placed directly (whose triangles the tree takes in), or with both, the first half the one
+// way and the second half the other.
 struct Soup {
   std::vector<std::unique_ptr<Shape>> shapes;
   std::vector<Primitive> prims;
   Material material;
 
-  explicit Soup(int spheres, int triangles, bool plane, uint32_t seed) {
+  enum Triangles { kShapes = 1, kMesh = 2 };
+  explicit Soup(int spheres, int triangles, bool plane, uint32_t seed, int as = kShapes) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-10, 10), s(0.05f, 1.0f);
     for (int i = 0; i < spheres; ++i)
@@ -48,7 +115,14 @@ struct Soup {
         mesh->positions.push_back(c + Vec3{s(rng), s(rng), s(rng)} * 2 - Vec3{1});
       for (int k = 0; k < 3; ++k) mesh->indices.push_back(uint32_t(3 * i + k));
     }
-    for (int i = 0; i < triangles; ++i) add(std::make_unique<Triangle>(mesh, uint32_t(i)));
+    const int split = as == kMesh ? 0 : as == kShapes ? triangles : triangles / 2;
+    for (int i = 0; i < split; ++i) add(std::make_unique<Triangle>(mesh, uint32_t(i)));
+    if (split < triangles) {
+      auto rest = std::make_shared<TriangleMesh>();
+      rest->positions.assign(mesh->positions.begin() + 3 * split, mesh->positions.end());
+      for (uint32_t k = 0; k < rest->positions.size(); ++k) rest->indices.push_back(k);
+      add(std::make_unique<MeshShape>(rest));
+    }
     if (plane) add(std::make_unique<Plane>(Vec3{0, -12, 0}, Vec3{0.1f, 1, 0}));
   }
   void add(std::unique_ptr<Shape> shape) {
@@ -57,28 +131,80 @@ struct Soup {
   }
 };
 
-void expectInvariants(const BvhAggregate& bvh, size_t boundedCount) {
-  const auto& nodes = bvh.tree().nodes();
-  ASSERT_FALSE(nodes.empty());
-  std::vector<int> seen(boundedCount, 0);
-  auto contains = [](const Bounds3& outer, const Bounds3& inner) {
-    return outer.contains(inner.lo) && outer.contains(inner.hi);
-  };
-  for (size_t i = 0; i < nodes.size(); ++i) {
-    const auto& n = nodes[i];
-    if (n.count) {
-      for (uint32_t p = n.offset; p < n.offset + n.count; ++p) {
-        ASSERT_LT(p, boundedCount);
-        ++seen[p];
-        EXPECT_TRUE(contains(n.bounds, bvh.bounded()[p].shape->bounds()));
-      }
-    } else {
-      ASSERT_LT(n.offset, nodes.size());
-      EXPECT_TRUE(contains(n.bounds, nodes[i + 1].bounds)) << "node " << i;
-      EXPECT_TRUE(contains(n.bounds, nodes[n.offset].bounds)) << "node " << i;
-    }
+// The scene tree holds every bounded primitive once where the aggregate says: a directly placed
+// mesh's triangles with area each in one lane of a triangle packet (with the mesh's vertices),
+// each sphere that stays put in one lane of a sphere packet (with its centre and radius), every
+// other bounded shape in one shape entry; each inside its leaf's box. Planes are not in it.
+void expectInvariants(const BvhAggregate& bvh, const std::vector<Primitive>& prims) {
+  const Bvh8& tree = bvh.tree();
+  std::vector<const MeshShape*> meshes;
+  std::vector<const Sphere*> spheres;
+  std::vector<const Shape*> others;
+  size_t planes = 0;
+  for (const Primitive& p : prims) {
+    if (const auto* m = dynamic_cast<const MeshShape*>(p.shape))
+      meshes.push_back(m);
+    else if (const auto* s = dynamic_cast<const Sphere*>(p.shape); s && !s->moves())
+      spheres.push_back(s);
+    else if (p.shape->bounds().isBounded())
+      others.push_back(p.shape);
+    else
+      ++planes;
   }
-  for (size_t p = 0; p < boundedCount; ++p) EXPECT_EQ(seen[p], 1) << "primitive " << p;
+  const BvhAggregate::Census census = bvh.census();
+  EXPECT_EQ(census.meshes, meshes.size());
+  EXPECT_EQ(census.spheres, spheres.size());
+  EXPECT_EQ(census.shapes, others.size());
+  EXPECT_EQ(census.planes + census.unbounded, planes);
+  if (meshes.empty() && spheres.empty() && others.empty()) return;
+  // Triangle ids run mesh after mesh in the given order, each from the last's end.
+  std::vector<uint32_t> firstId;
+  uint32_t id = 0;
+  for (const MeshShape* m : meshes)
+    firstId.push_back(id), id += uint32_t(m->mesh().triangleCount());
+  std::vector<int> triangleSeen(id), sphereSeen(spheres.size()), shapeSeen(others.size());
+  walkTree(tree, [&](Bvh8::Kind kind, uint32_t k, const Vec3& lo, const Vec3& hi) {
+    if (kind == Bvh8::Kind::kShape) {
+      const auto& e = Bvh8Access::shapes(tree)[k];
+      ASSERT_LT(e.index, others.size());
+      EXPECT_EQ(e.shape, others[e.index]);
+      ++shapeSeen[e.index];
+      EXPECT_TRUE(inside(e.shape->bounds().lo, lo, hi) && inside(e.shape->bounds().hi, lo, hi));
+      return;
+    }
+    for (int lane = 0; lane < 4; ++lane) {
+      if (kind == Bvh8::Kind::kSphere) {
+        const auto& p = Bvh8Access::spheres(tree)[k];
+        if (std::isnan(p.center[0][lane])) continue;  // an unused lane
+        ASSERT_LT(p.index[lane], spheres.size());
+        const Sphere& s = *spheres[p.index[lane]];
+        ++sphereSeen[p.index[lane]];
+        EXPECT_EQ(Vec3(p.center[0][lane], p.center[1][lane], p.center[2][lane]), s.center());
+        EXPECT_EQ(p.radius[lane], s.radius());
+        EXPECT_TRUE(inside(s.bounds().lo, lo, hi) && inside(s.bounds().hi, lo, hi));
+        continue;
+      }
+      const auto& p = Bvh8Access::packets(tree)[k];
+      if (std::isnan(p.p[0][0][lane])) continue;
+      const uint32_t t = p.index[lane];
+      ASSERT_LT(t, triangleSeen.size());
+      ++triangleSeen[t];
+      const size_t m =
+          size_t(std::upper_bound(firstId.begin(), firstId.end(), t) - firstId.begin()) - 1;
+      const TriangleMesh& mesh = meshes[m]->mesh();
+      for (int v = 0; v < 3; ++v) {
+        const Vec3 q{p.p[v][0][lane], p.p[v][1][lane], p.p[v][2][lane]};
+        EXPECT_EQ(q, mesh.positions[mesh.indices[3 * size_t(t - firstId[m]) + v]]);
+        EXPECT_TRUE(inside(q, lo, hi)) << "triangle " << t;
+      }
+    }
+  });
+  for (size_t m = 0; m < meshes.size(); ++m)
+    for (uint32_t t = 0; t < meshes[m]->mesh().triangleCount(); ++t)
+      EXPECT_EQ(triangleSeen[firstId[m] + t], meshes[m]->mesh().isDegenerate(t) ? 0 : 1)
+          << "mesh " << m << " triangle " << t;
+  for (size_t i = 0; i < spheres.size(); ++i) EXPECT_EQ(sphereSeen[i], 1) << "sphere " << i;
+  for (size_t i = 0; i < others.size(); ++i) EXPECT_EQ(shapeSeen[i], 1) << "shape " << i;
 }
 
 // BVH and brute force must agree ray by ray: the same nearest t, the same occlusion answer.
@@ -99,6 +225,7 @@ void expectAgreement(const std::vector<Primitive>& prims, uint32_t seed, int ray
     const Vec3 target = box.lo + (box.hi - box.lo) * Vec3{unit(rng), unit(rng), unit(rng)};
     Ray ray{o, i % 2 ? Vec3{g(rng), g(rng), g(rng)} : target - o};
     if (i % 4 == 0) ray.tMax = std::abs(u(rng));  // segments, as shadow rays are
+    if (i % 3 == 0) ray.time = unit(rng);         // where moving spheres have gone
     const auto a = bvh.intersect(ray), b = linear.intersect(ray);
     ASSERT_EQ(bool(a), bool(b)) << "ray " << i;
     if (a) {
@@ -126,13 +253,34 @@ TEST(HugePageAllocator, KeepsAlignmentAndContents) {
   }
 }
 
-TEST(Bvh, InvariantsHoldOnARandomSoup) {
-  const Soup soup(300, 3000, true, 1);
+// A soup of every kind the scene's tree holds: spheres (two of them moving), triangles both as
+// shapes of their own and as one mesh, instances of a mesh, a metaball group, and a plane
+// beside the tree.
+Soup everyKind(int spheres, int triangles, uint32_t seed) {
+  Soup soup(spheres, triangles, true, seed, Soup::kShapes | Soup::kMesh);
+  soup.add(std::make_unique<Sphere>(Vec3{1, 2, 3}, 0.5f, Vec3{2, 2, 3}));
+  soup.add(std::make_unique<Sphere>(Vec3{-4, 0, 1}, 1.0f, Vec3{-4, 1, 1}));
+  soup.shapes.push_back(std::make_unique<MeshShape>(makeSphereMesh({0, 0, 0}, 1, 300)));
+  const Shape& ball = *soup.shapes.back();
+  soup.add(std::make_unique<Instance>(
+      ball, Transform::scale({1, 2, 1}).then(Transform::translate({3, -3, 2}))));
+  soup.add(std::make_unique<Instance>(ball, Transform::translate({-6, 5, -2})));
+  soup.add(std::make_unique<Metaballs>(
+      std::vector<Metaballs::Ball>{{{-2, 4, -1}, 1.2f, 1}, {{-1.2f, 4, -1}, 1, 1}}, 0.5f,
+      Metaballs::Kernel::kQuartic));
+  return soup;
+}
+
+TEST(Bvh, InvariantsHoldOnASoupOfEveryKind) {
+  const Soup soup = everyKind(300, 3000, 1);
   const BvhAggregate bvh(soup.prims);
-  EXPECT_EQ(bvh.unbounded().size(), 1u);
-  expectInvariants(bvh, soup.prims.size() - 1);
-  EXPECT_LE(bvh.tree().stats().maxLeafSize, 8u);
-  EXPECT_GT(bvh.tree().stats().sahCost, 0);
+  const BvhAggregate::Census c = bvh.census();
+  EXPECT_EQ(c.meshes, 1u);
+  EXPECT_EQ(c.spheres, 300u);
+  EXPECT_EQ(c.shapes, 1500u + 2 + 2 + 1);  // the triangle shapes, moving spheres, instances, blob
+  EXPECT_EQ(c.planes, 1u);
+  expectInvariants(bvh, soup.prims);
+  EXPECT_GT(bvh.tree().sahCost(), 0);
 }
 
 // `count` boxes in [-100, 100]³, of sides up to `size`.
@@ -145,6 +293,29 @@ std::vector<Bounds3> randomBoxes(size_t count, float size, uint32_t seed) {
     b.extend(b.lo + Vec3{s(rng), s(rng), s(rng)});
   }
   return boxes;
+}
+
+// Where the SAH would make a leaf of mixed kinds, the binary build splits it by kind instead:
+// every leaf then holds one kind, and the tree still holds every box once.
+TEST(BvhTree, LeavesHoldOneKind) {
+  const std::vector<Bounds3> boxes = randomBoxes(20000, 3, 6);
+  std::vector<uint8_t> kinds(boxes.size());
+  for (size_t i = 0; i < kinds.size(); ++i) kinds[i] = uint8_t(i * 7 % 3);
+  for (const bool split : {false, true}) {
+    const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4, .splitSahLeaves = split, .kinds = kinds});
+    std::vector<int> seen(boxes.size());
+    size_t leaves = 0;
+    for (const BvhTree::Node& n : tree.nodes()) {
+      if (!n.count) continue;
+      ++leaves;
+      for (uint32_t k = n.offset; k < n.offset + n.count; ++k) {
+        ++seen[tree.order()[k]];
+        EXPECT_EQ(kinds[tree.order()[k]], kinds[tree.order()[n.offset]]) << "leaf at " << n.offset;
+      }
+    }
+    for (size_t k = 0; k < boxes.size(); ++k) ASSERT_EQ(seen[k], 1) << "box " << k;
+    EXPECT_GT(leaves, boxes.size() / 8);
+  }
 }
 
 // Large subtrees are built concurrently and spliced: the tree must be the one a single thread
@@ -240,62 +411,23 @@ TEST(Bvh8, InvariantsHoldAfterTheCollapse) {
   for (uint32_t t = 0; t < mesh->triangleCount(); ++t)
     if (t % 97 != 5) triangles.push_back(t);
   const Bvh8 bvh(*mesh, triangles);
-  const auto& nodes = Bvh8Access::nodes(bvh);
-  const auto& packets = Bvh8Access::packets(bvh);
-  std::vector<int> nodeSeen(nodes.size()), packetSeen(packets.size()),
-      triangleSeen(mesh->triangleCount());
-  const auto inside = [](const Vec3& p, const Vec3& lo, const Vec3& hi) {
-    return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
-  };
-  struct Pending {
-    int32_t ref;
-    Vec3 lo, hi;
-  };
-  std::vector<Pending> pending = {{0, bvh.bounds().lo, bvh.bounds().hi}};
-  while (!pending.empty()) {
-    const Pending at = pending.back();
-    pending.pop_back();
-    ASSERT_EQ(size_t(at.ref) * 8 % sizeof(Bvh8::Node), 0u);
-    const size_t index = size_t(at.ref) * 8 / sizeof(Bvh8::Node);
-    ASSERT_LT(index, nodes.size());
-    ++nodeSeen[index];
-    const Bvh8::Node& n = nodes[index];
-    for (int s = 0; s < 8; ++s) {
-      const Vec3 lo{n.bounds[0][s], n.bounds[1][s], n.bounds[2][s]},
-          hi{n.bounds[3][s], n.bounds[4][s], n.bounds[5][s]};
-      if (!(lo.x <= hi.x)) {
-        EXPECT_TRUE(lo.x > hi.x && lo.y > hi.y && lo.z > hi.z) << "node " << index;
-        EXPECT_EQ(n.child[s], 0) << "node " << index << " slot " << s;
-        continue;
-      }
-      EXPECT_TRUE(inside(lo, at.lo, at.hi) && inside(hi, at.lo, at.hi)) << "node " << index;
-      if (n.child[s] >= 0) {
-        EXPECT_NE(n.child[s], 0) << "the root as a child";
-        pending.push_back({n.child[s], lo, hi});
-        continue;
-      }
-      const uint32_t code = ~uint32_t(n.child[s]), first = code >> 4, count = code & 15;
-      EXPECT_GE(count, 1u);
-      ASSERT_LE(first + count, packets.size());
-      for (uint32_t k = first; k < first + count; ++k) {
-        ++packetSeen[k];
-        for (int lane = 0; lane < 4; ++lane) {
-          if (std::isnan(packets[k].p[0][0][lane])) continue;  // an unused lane
-          const uint32_t t = packets[k].index[lane];
-          ASSERT_LT(t, mesh->triangleCount());
-          ++triangleSeen[t];
-          for (int v = 0; v < 3; ++v) {
-            const Vec3 q{packets[k].p[v][0][lane], packets[k].p[v][1][lane],
-                         packets[k].p[v][2][lane]};
-            EXPECT_EQ(q, mesh->positions[mesh->indices[3 * t + v]]) << "triangle " << t;
-            EXPECT_TRUE(inside(q, lo, hi)) << "triangle " << t;
-          }
-        }
+  EXPECT_TRUE(bvh.onlyTriangles());
+  std::vector<int> triangleSeen(mesh->triangleCount());
+  walkTree(bvh, [&](Bvh8::Kind kind, uint32_t k, const Vec3& lo, const Vec3& hi) {
+    ASSERT_EQ(kind, Bvh8::Kind::kTriangle);
+    const auto& packet = Bvh8Access::packets(bvh)[k];
+    for (int lane = 0; lane < 4; ++lane) {
+      if (std::isnan(packet.p[0][0][lane])) continue;  // an unused lane
+      const uint32_t t = packet.index[lane];
+      ASSERT_LT(t, mesh->triangleCount());
+      ++triangleSeen[t];
+      for (int v = 0; v < 3; ++v) {
+        const Vec3 q{packet.p[v][0][lane], packet.p[v][1][lane], packet.p[v][2][lane]};
+        EXPECT_EQ(q, mesh->positions[mesh->indices[3 * t + v]]) << "triangle " << t;
+        EXPECT_TRUE(inside(q, lo, hi)) << "triangle " << t;
       }
     }
-  }
-  for (size_t i = 0; i < nodes.size(); ++i) EXPECT_EQ(nodeSeen[i], 1) << "node " << i;
-  for (size_t k = 0; k < packets.size(); ++k) EXPECT_EQ(packetSeen[k], 1) << "packet " << k;
+  });
   for (uint32_t t = 0; t < mesh->triangleCount(); ++t)
     EXPECT_EQ(triangleSeen[t], t % 97 != 5 ? 1 : 0) << "triangle " << t;
 }
@@ -322,6 +454,68 @@ TEST(Bvh, AgreesWithBruteForceOnSpheresTrianglesAndPlanes) {
   expectAgreement(soup.prims, 3, 20000);
 }
 
+// The triangles of a mesh placed directly are taken into the scene's tree: the same hits as the
+// mesh tested through its own tree, among spheres in packets and a plane.
+TEST(Bvh, AgreesWithBruteForceWithAMeshInTheSceneTree) {
+  const Soup soup(200, 2000, true, 4, Soup::kMesh);
+  expectAgreement(soup.prims, 5, 20000);
+  const Soup meshOnly(0, 3000, false, 6, Soup::kMesh);
+  expectAgreement(meshOnly.prims, 7, 20000);
+  const Soup spheresOnly(500, 0, false, 8);
+  expectAgreement(spheresOnly.prims, 9, 20000);
+}
+
+// Every kind at once: packed spheres, moving spheres (rays at random times), triangles as
+// shapes and as a mesh in the tree, instances and a metaball group through their own tests.
+TEST(Bvh, AgreesWithBruteForceOnEveryKind) {
+  const Soup soup = everyKind(200, 1500, 10);
+  expectAgreement(soup.prims, 11, 20000);
+}
+
+// The sphere packets are Sphere::intersect lane by lane: the very same t, also for rays from
+// inside, from the surface a ray leaves, and for spheres far from the origin.
+TEST(Bvh, SpherePacketsGiveSphereIntersectsHits) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<float> u(-1, 1), r(0.01f, 3);
+  std::normal_distribution<float> g;
+  for (const float offset : {0.0f, 1e4f}) {
+    Soup soup(0, 0, false, 0);
+    std::vector<const Sphere*> spheres;
+    for (int i = 0; i < 64; ++i) {
+      auto s = std::make_unique<Sphere>(Vec3{offset} + Vec3{u(rng), u(rng), u(rng)} * 10, r(rng));
+      spheres.push_back(s.get());
+      soup.add(std::move(s));
+    }
+    const BvhAggregate bvh(soup.prims);
+    int hits = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Sphere& target = *spheres[i % spheres.size()];
+      Ray ray{Vec3{offset} + Vec3{u(rng), u(rng), u(rng)} * 12, Vec3{g(rng), g(rng), g(rng)}};
+      if (i % 3 == 1) ray.o = target.center() + ray.d * (target.radius() / length(ray.d) * 0.5f);
+      if (i % 3 == 2) {  // leaving the surface, as a bounce does
+        const auto h = target.intersect({target.center() + ray.d * 100.0f, -ray.d});
+        if (!h) continue;
+        ray.o = target.center() + ray.d * 100.0f - ray.d * h->t;
+      }
+      std::optional<ShapeHit> best;
+      const Sphere* which = nullptr;
+      for (const Sphere* s : spheres) {
+        Ray r2 = ray;
+        if (best) r2.tMax = best->t;
+        if (auto h = s->intersect(r2)) best = h, which = s;
+      }
+      const auto hit = bvh.intersect(ray);
+      ASSERT_EQ(bool(hit), bool(best)) << "ray " << i;
+      EXPECT_EQ(bvh.occluded(ray), bool(best)) << "ray " << i;
+      if (!hit) continue;
+      ++hits;
+      EXPECT_EQ(hit->shapeHit.t, best->t) << "ray " << i;
+      EXPECT_EQ(hit->primitive->shape, which) << "ray " << i;
+    }
+    EXPECT_GT(hits, 8000);
+  }
+}
+
 // Metaball groups are bounded shapes of the top level like any other: among spheres,
 // triangles and a plane, twenty groups (some overlapping, one inside another's box) must give
 // the brute-force loop's nearest hits and occlusion answers.
@@ -344,7 +538,7 @@ TEST(Bvh, CoincidentPrimitivesAndTinyScenes) {
   for (int i = 0; i < 100; ++i)
     same.add(std::make_unique<Sphere>(Vec3{1, 2, 3}, 1));  // one centroid
   const BvhAggregate bvh(same.prims);
-  expectInvariants(bvh, 100);
+  expectInvariants(bvh, same.prims);
   expectAgreement(same.prims, 4, 2000);
   const Soup one(1, 0, false, 5);
   expectAgreement(one.prims, 6, 2000);
@@ -429,7 +623,7 @@ TEST(Bvh, AgreesWithBruteForceOnTheStanfordBunny) {
     triangleOf.push_back(t);
   }
   const BvhAggregate bvh(prims);
-  expectInvariants(bvh, prims.size());
+  expectInvariants(bvh, prims);
   expectAgreement(prims, 8, 1500);
   // And the mesh as one shape with its eight-wide tree and watertight triangle test: the same
   // nearest triangle, t and (u, v), ray by ray, up to the rounding of two different formulas.

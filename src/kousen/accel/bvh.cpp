@@ -1,62 +1,98 @@
 #include "kousen/accel/bvh.h"
 
+#include <algorithm>
+#include <stdexcept>
+
+#include "kousen/geometry/mesh_shape.h"
+#include "kousen/geometry/plane.h"
+#include "kousen/geometry/sphere.h"
+
 namespace kousen {
 
-BvhAggregate::BvhAggregate(std::vector<Primitive> primitives) {
-  std::vector<Primitive> bounded;
-  std::vector<Bounds3> boxes;
-  for (const Primitive& p : primitives) {
-    const Bounds3 b = p.shape->bounds();
-    if (b.isBounded()) {
-      bounded.push_back(p);
-      boxes.push_back(b);
+BvhAggregate::BvhAggregate(std::vector<Primitive> primitives) : primitives_(std::move(primitives)) {
+  Bvh8::Contents contents;
+  uint64_t nextId = 0;
+  for (uint32_t i = 0; i < primitives_.size(); ++i) {
+    const Shape* shape = primitives_[i].shape;
+    if (const auto* mesh = dynamic_cast<const MeshShape*>(shape)) {
+      meshFirstId_.push_back(uint32_t(nextId));
+      meshPrimitive_.push_back(i);
+      contents.meshes.push_back({&mesh->mesh(), mesh->trianglesWithArea(), uint32_t(nextId)});
+      nextId += mesh->mesh().triangleCount();
+      if (nextId > UINT32_MAX) throw std::length_error("2^32 triangles or more in one scene");
+    } else if (const auto* sphere = dynamic_cast<const Sphere*>(shape);
+               sphere && !sphere->moves()) {
+      spherePrimitive_.push_back(i);
+      contents.spheres.push_back({sphere->center(), sphere->radius()});
+    } else if (const auto* plane = dynamic_cast<const Plane*>(shape)) {
+      planes_.push_back({plane, i});
+    } else if (!shape->bounds().isBounded()) {
+      unbounded_.push_back(i);
     } else {
-      unbounded_.push_back(p);
+      shapePrimitive_.push_back(i);
+      contents.shapes.push_back(shape);
     }
   }
-  tree_ = BvhTree(boxes);
-  bounded_.reserve(bounded.size());
-  for (uint32_t i : tree_.order()) bounded_.push_back(bounded[i]);  // leaves index slots directly
+  tree_ = Bvh8(contents);
+}
+
+Hit BvhAggregate::hit(const Bvh8::ItemHit& h) const {
+  ShapeHit shapeHit = h.hit;
+  uint32_t primitive;
+  switch (h.kind) {
+    case Bvh8::Kind::kTriangle: {
+      const size_t m = size_t(std::upper_bound(meshFirstId_.begin(), meshFirstId_.end(), h.id) -
+                              meshFirstId_.begin()) -
+                       1;
+      primitive = meshPrimitive_[m];
+      shapeHit.index = h.id - meshFirstId_[m];
+      break;
+    }
+    case Bvh8::Kind::kSphere:
+      primitive = spherePrimitive_[h.id];
+      break;
+    default:
+      primitive = shapePrimitive_[h.id];
+      break;
+  }
+  return {shapeHit, &primitives_[primitive]};
 }
 
 std::optional<Hit> BvhAggregate::intersect(const Ray& ray) const {
-  // A scene that is one mesh (a Cornell box, a model) goes straight to the mesh's own tree,
-  // whose root box is the one the top level would test.
-  if (bounded_.size() == 1 && unbounded_.empty()) {
-    if (!isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
-    if (auto h = bounded_[0].shape->intersect(ray)) return Hit{*h, &bounded_[0]};
-    return std::nullopt;
-  }
   Ray r = ray;
   Hit best;
-  auto test = [&](const Primitive& prim) {
-    if (auto h = prim.shape->intersect(r)) r.tMax = h->t, best = {*h, &prim};
-  };
-  for (const Primitive& prim : unbounded_) test(prim);
-  tree_.traverse(r, r.tMax, [&](uint32_t slot) {
-    test(bounded_[slot]);
-    return false;
-  });
+  for (const auto& [plane, i] : planes_)
+    if (const auto h = plane->intersect(r)) r.tMax = h->t, best = {*h, &primitives_[i]};
+  for (uint32_t i : unbounded_)
+    if (const auto h = primitives_[i].shape->intersect(r))
+      r.tMax = h->t, best = {*h, &primitives_[i]};
+  // A tree of triangles alone (a Cornell box, a model) takes the mesh kernel's own walk.
+  if (tree_.onlyTriangles()) {
+    if (const auto h = tree_.intersect(r)) return hit({*h, Bvh8::Kind::kTriangle, h->index});
+  } else if (const auto h = tree_.intersectItems(r)) {
+    return hit(*h);
+  }
   if (!best.primitive) return std::nullopt;
   return best;
 }
 
 bool BvhAggregate::occluded(const Ray& ray) const {
-  if (bounded_.size() == 1 && unbounded_.empty())
-    return isFinite(ray.o) && isFinite(ray.d) && bounded_[0].shape->occluded(ray);
-  for (const Primitive& prim : unbounded_)
-    if (prim.shape->occluded(ray)) return true;
-  bool hit = false;
-  tree_.traverse(ray, ray.tMax,
-                 [&](uint32_t slot) { return hit = bounded_[slot].shape->occluded(ray); });
-  return hit;
+  for (const auto& [plane, i] : planes_)
+    if (plane->intersect(ray)) return true;
+  for (uint32_t i : unbounded_)
+    if (primitives_[i].shape->occluded(ray)) return true;
+  return tree_.onlyTriangles() ? tree_.occluded(ray) : tree_.occludedItems(ray);
 }
 
 std::vector<const Primitive*> BvhAggregate::primitives() const {
   std::vector<const Primitive*> all;
-  for (const auto* part : {&bounded_, &unbounded_})
-    for (const Primitive& p : *part) all.push_back(&p);
+  for (const Primitive& p : primitives_) all.push_back(&p);
   return all;
+}
+
+BvhAggregate::Census BvhAggregate::census() const {
+  return {meshPrimitive_.size(), spherePrimitive_.size(), shapePrimitive_.size(), planes_.size(),
+          unbounded_.size()};
 }
 
 }  // namespace kousen

@@ -1,11 +1,9 @@
+// Traversing the eight-wide tree: a closest-hit and an any-hit walk over its nodes, each with
+// the triangle packets of a mesh's tree or the mixed leaves of a scene's.
+
 #include "kousen/accel/bvh8.h"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
-#include <stdexcept>
-
-#include "kousen/util/parallel.h"
 
 #ifdef __SSE__
 #include <immintrin.h>
@@ -249,26 +247,23 @@ float exactDistance(const Bvh8::Packet& p, int lane, const Ray& ray, float t) {
 constexpr int kStackSize = 7 * 100 + 1;
 
 // An inner child is referred to by its byte offset in the node array over 8 (x86's largest
-// address scale), not by its index: its address is then one scaled add instead of a multiply
-// by the node's size, which sat on the chain from one node's box test to the next node's loads.
-constexpr uint32_t kNodeScale = sizeof(Bvh8::Node) / 8;
-static_assert(sizeof(Bvh8::Node) % 8 == 0);
-constexpr size_t kMaxNodes = size_t(std::numeric_limits<int32_t>::max()) / kNodeScale;
-
+// address scale, Bvh8::kNodeScale), not by its index: its address is then one scaled add
+// instead of a multiply by the node's size, which sat on the chain from one node's box test to
+// the next node's loads.
 inline const Bvh8::Node& nodeAt(const Bvh8::Node* nodes, int32_t ref) {
   return *reinterpret_cast<const Bvh8::Node*>(reinterpret_cast<const char*>(nodes) +
                                               size_t(uint32_t(ref)) * 8);
 }
 
 // Asks for the first four cache lines of a child's node (most of its 224 bytes) or of its first
-// packet. Called for the children a closest-hit traversal puts on the stack: their lines then
-// arrive while the nearer subtree is traversed. That pays where the tree is larger than the
-// caches (random rays 6–8% faster on the dragon, igea and a 1M-triangle mesh) and costs nothing
-// measurable where it fits. For any-hit rays it did not pay: −1% to +2% in their old order
-// (children as stored), 0–8% slower in the present one (farthest first), on shadow batches.
-inline void prefetch(const Bvh8::Node* nodes, const Bvh8::Packet* packets, int32_t ref) {
-  const char* p = ref >= 0 ? reinterpret_cast<const char*>(&nodeAt(nodes, ref))
-                           : reinterpret_cast<const char*>(packets + (uint32_t(~ref) >> 4));
+// packet (`leafAddress` says where a leaf's packets are). Called for the children a closest-hit
+// traversal puts on the stack: their lines then arrive while the nearer subtree is traversed.
+// That pays where the tree is larger than the caches and costs nothing measurable where it
+// fits; for any-hit rays it did not pay (docs/performance.md).
+template <class LeafAddress>
+inline void prefetch(const Bvh8::Node* nodes, const LeafAddress& leafAddress, int32_t ref) {
+  const char* p =
+      ref >= 0 ? reinterpret_cast<const char*>(&nodeAt(nodes, ref)) : leafAddress(uint32_t(~ref));
   for (int offset = 0; offset < 256; offset += 64) __builtin_prefetch(p + offset);
 }
 
@@ -286,13 +281,13 @@ struct Entry {
 // box reaching farthest along the ray is the likelier to hold a blocker. On the six benchmark
 // meshes' shadow batches that visits 5–18% fewer nodes and up to 28% fewer packets a ray than
 // the children's stored order (ordering by the entry distance instead: 5–17%, up to 26%).
-template <bool kNearestFirst>
+template <bool kNearestFirst, class LeafAddress>
 [[gnu::always_inline]] inline int32_t descend(const Bvh8::Node& n, const V8& t, int mask,
                                               Entry* stack, int& top, const Bvh8::Node* nodes,
-                                              const Bvh8::Packet* packets) {
+                                              const LeafAddress& leafAddress) {
   const auto before = [](float a, float b) { return kNearestFirst ? a < b : a > b; };
   const auto prefetched = [&](const Entry& e) {  // for closest hits only: see prefetch()
-    if constexpr (kNearestFirst) prefetch(nodes, packets, e.ref);
+    if constexpr (kNearestFirst) prefetch(nodes, leafAddress, e.ref);
     return e;
   };
   int i = __builtin_ctz(mask);
@@ -335,178 +330,153 @@ template <bool kNearestFirst>
   return n.child[best];
 }
 
-double area(const Bounds3& b) {
-  const Vec3 e = b.hi - b.lo;
-  return double(e.x) * e.y + double(e.y) * e.z + double(e.z) * e.x;
+// Sphere::intersect's terms that depend on the ray alone, in every lane.
+struct SphereRay {
+  V4 o[3], d[3], a, originMax;
+
+  explicit SphereRay(const Ray& r) {
+    for (int k = 0; k < 3; ++k) o[k] = splat4(r.o[k]), d[k] = splat4(r.d[k]);
+    a = splat4(dot(r.d, r.d));
+    originMax = splat4(maxComponent(abs(r.o)));
+  }
+};
+
+inline V4 vsqrt(V4 v) {
+#ifdef __SSE__
+  return V4(_mm_sqrt_ps(__m128(v)));
+#else
+  return V4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+#endif
 }
+
+// Sphere::intersect on four spheres, operation for operation (the same roundings, so the same
+// hits): their t in `t`, and a bit for each lane hit in (its error bound, tMax).
+[[gnu::always_inline]] inline int intersectSpheres(const Bvh8::SpherePacket& p, const SphereRay& r,
+                                                   float tMax, V4& t) {
+  const V4 f[3] = {r.o[0] - p.center[0], r.o[1] - p.center[1], r.o[2] - p.center[2]};
+  const V4 b = r.d[0] * f[0] + r.d[1] * f[1] + r.d[2] * f[2];
+  const V4 lenF = vsqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  const V4 c = (lenF - p.radius) * (lenF + p.radius);
+  const V4 along = b / r.a;
+  const V4 l[3] = {f[0] - r.d[0] * along, f[1] - r.d[1] * along, f[2] - r.d[2] * along};
+  const V4 lenL = vsqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+  const V4 disc = r.a * (p.radius - lenL) * (p.radius + lenL);
+  const M4 sign = M4(splat4(-0.0f));
+  const V4 q = -b - V4((M4(vsqrt(disc)) & ~sign) | (M4(b) & sign));  // −B − copysign(√disc, B)
+  const V4 t0 = c / q, t1 = q / r.a;
+  const M4 swap = t0 > t1;
+  const V4 nearT = swap ? t1 : t0, farT = swap ? t0 : t1;
+  const V4 scale = lenF + r.originMax + p.centerMax;
+  const V4 tError = splat4(gamma(8)) * (lenF + p.radius) * scale / vabs(q);
+  t = nearT > tError ? nearT : farT;
+  return bits(~(disc < 0) & (q != 0) & (t > tError) & (t < splat4(tMax)));
+}
+
+// The closest-hit walk: on into the nearest entered child, the others stacked nearest on top;
+// a popped subtree entered beyond the closest hit so far is skipped. `leaf(code, tMax)` tests a
+// leaf, lowering tMax to every nearer hit it finds.
+template <class Leaf, class LeafAddress>
+[[gnu::always_inline]] inline void closestWalk(const Bvh8::Node* nodes, const BoxRay& box,
+                                               float& tMax, const Leaf& leaf,
+                                               const LeafAddress& leafAddress) {
+  Entry stack[kStackSize];
+  int top = 0;
+  int32_t ref = 0;
+  while (true) {
+    if (ref >= 0) {
+      const Bvh8::Node& n = nodeAt(nodes, ref);
+      const BoxRay::Entered entered = box.enter(n, tMax);
+      if (const int mask = entered.mask) {
+        ref = descend<true>(n, entered.entry, mask, stack, top, nodes, leafAddress);
+        continue;
+      }
+    } else {
+      leaf(uint32_t(~ref), tMax);
+    }
+    // Pop the nearest subtree still in front of the closest hit so far.
+    do {
+      if (top == 0) return;
+      --top;
+    } while (stack[top].t > tMax);
+    ref = stack[top].ref;
+  }
+}
+
+// The any-hit walk, farthest-reaching child first (see descend); stops at the first leaf for
+// which `leaf(code)` finds something.
+template <class Leaf>
+[[gnu::always_inline]] inline bool anyWalk(const Bvh8::Node* nodes, const BoxRay& box, float tMax,
+                                           const Leaf& leaf) {
+  Entry stack[kStackSize];
+  int top = 0;
+  int32_t ref = 0;
+  const auto noAddress = [](uint32_t) -> const char* { return nullptr; };  // no prefetching
+  while (true) {
+    if (ref >= 0) {
+      const Bvh8::Node& n = nodeAt(nodes, ref);
+      const BoxRay::Entered entered = box.enter(n, tMax);
+      if (const int mask = entered.mask) {
+        ref = descend<false>(n, entered.exit, mask, stack, top, nodes, noAddress);
+        continue;
+      }
+    } else if (leaf(uint32_t(~ref))) {
+      return true;
+    }
+    if (top == 0) return false;
+    ref = stack[--top].ref;
+  }
+}
+
+uint32_t first(uint32_t code) { return code >> 6; }
+Bvh8::Kind kind(uint32_t code) { return Bvh8::Kind((code >> 4) & 3); }
+uint32_t count(uint32_t code) { return code & 15; }
+
+// The closest triangle hit so far, in scalars (an optional rebuilt at every hit costs
+// store-forwarding stalls on return): one was found when tMax has come down.
+struct TriangleBest {
+  float e1 = 0, e2 = 0, det = 1;
+  const Bvh8::Packet* packet = nullptr;
+  int lane = 0;
+
+  // A leaf's triangle packets against the ray; true where one was nearer than tMax.
+  [[gnu::always_inline]] bool test(const Bvh8::Packet* p, uint32_t n, const ShearedRay& sheared,
+                                   float& tMax) {
+    bool found = false;
+    for (uint32_t k = 0; k < n; ++k) {
+      const Lanes l = intersectPacket(p[k], sheared, tMax);
+      for (int mask = l.valid; mask; mask &= mask - 1) {
+        const int i = __builtin_ctz(mask);
+        if (l.t[i] < tMax) {
+          tMax = l.t[i];
+          e1 = l.e1[i], e2 = l.e2[i], det = l.det[i];
+          packet = p + k, lane = i;
+          found = true;
+        }
+      }
+    }
+    return found;
+  }
+  ShapeHit hit(const Ray& ray, float t) const {
+    return {exactDistance(*packet, lane, ray, t), e1 / det, e2 / det, packet->index[lane]};
+  }
+};
 
 }  // namespace
-
-Bvh8::Bvh8(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) {
-  if (triangles.empty()) return;
-  if (triangles.size() >= (size_t(1) << 27))
-    throw std::length_error("a mesh of 2^27 triangles or more is too large for one BVH");
-  BvhTree::Array<Bounds3> boxes(triangles.size());
-  parallelFor(triangles.size(), 16384, 0, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i)
-      for (int k = 0; k < 3; ++k)
-        boxes[i].extend(mesh.positions[mesh.indices[3 * triangles[i] + k]]);
-  });
-  const BvhTree tree(boxes, {.maxLeaf = 8, .packet = 4, .splitSahLeaves = true});
-  bounds_ = tree.nodes()[0].bounds;
-  // At most one eight-wide node per binary inner node, reserved once (growing would copy; the
-  // pages of the unused rest are never touched).
-  nodes_.reserve(tree.stats().leaves);
-  nodes_.push_back({});
-  std::vector<LeafPackets> leaves;
-  leaves.reserve(tree.stats().leaves);
-  size_t packets = 0;
-  collapse(tree, 0, 0, leaves, packets);
-  // The nodes are laid out; filling the packets (gathering every vertex) is the bulk of the work
-  // and each leaf's packets are its own, so the leaves are filled side by side.
-  packets_.resize(packets);
-  parallelFor(leaves.size(), 1024, 0, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) fill(tree, triangles, mesh, leaves[i]);
-  });
-}
-
-void Bvh8::collapse(const BvhTree& tree, uint32_t binaryNode, uint32_t into,
-                    std::vector<LeafPackets>& leaves, size_t& packets) {
-  const auto& bin = tree.nodes();
-  // Up to eight children: open the largest inner child until there are eight (or only leaves).
-  // That opens nodes the SAH would have kept as leaves, too, as Embree's wide builders do: a
-  // free slot costs as much to test as a used one, and a smaller box is entered less often.
-  uint32_t kids[8];
-  int count = 0;
-  if (bin[binaryNode].count) {
-    kids[count++] = binaryNode;  // a tree that is a single leaf
-  } else {
-    kids[count++] = binaryNode + 1;
-    kids[count++] = bin[binaryNode].offset;
-    while (count < 8) {
-      int best = -1;
-      float bestArea = -1;
-      for (int i = 0; i < count; ++i) {
-        const BvhTree::Node& k = bin[kids[i]];
-        if (k.count) continue;
-        const Vec3 e = k.bounds.hi - k.bounds.lo;
-        const float area = e.x * e.y + e.y * e.z + e.z * e.x;
-        if (area > bestArea) bestArea = area, best = i;
-      }
-      if (best < 0) break;
-      const uint32_t open = kids[best];
-      kids[best] = open + 1;
-      kids[count++] = bin[open].offset;
-    }
-  }
-  const auto probability = [root = area(bounds_)](const Bounds3& b) {
-    return root > 0 ? area(b) / root : 1.0;
-  };
-  sahCost_ += probability(bin[binaryNode].bounds);
-  Node node;
-  for (int a = 0; a < 3; ++a)
-    node.bounds[a] = splat8(kInfinity), node.bounds[a + 3] = splat8(-kInfinity);
-  for (int32_t& c : node.child) c = 0;
-  for (int i = 0; i < count; ++i) {
-    const BvhTree::Node& k = bin[kids[i]];
-    for (int a = 0; a < 3; ++a)
-      node.bounds[a][i] = k.bounds.lo[a], node.bounds[a + 3][i] = k.bounds.hi[a];
-    if (!k.count && !k.sahLeaf) {
-      if (nodes_.size() >= kMaxNodes)
-        throw std::length_error(
-            "a mesh this large needs more BVH nodes than one tree can refer to");
-      node.child[i] = int32_t(nodes_.size() * kNodeScale);
-      nodes_.push_back({});
-      continue;
-    }
-    // A leaf, or a subtree the SAH made one: its items are the slots from its leftmost leaf's
-    // to its rightmost leaf's.
-    uint32_t first = kids[i], last = kids[i];
-    while (!bin[first].count) ++first;
-    while (!bin[last].count) last = bin[last].offset;
-    const uint32_t begin = bin[first].offset, end = bin[last].offset + bin[last].count;
-    const uint32_t packet = uint32_t(packets), n = (end - begin + 3) / 4;
-    node.child[i] = ~int32_t(packet * 16 + n);
-    sahCost_ += n * probability(k.bounds);
-    leaves.push_back({begin, end - begin, packet});
-    packets += n;
-  }
-  nodes_[into] = node;
-  for (int i = 0; i < count; ++i)
-    if (!bin[kids[i]].count && !bin[kids[i]].sahLeaf)
-      collapse(tree, kids[i], uint32_t(node.child[i]) / kNodeScale, leaves, packets);
-}
-
-void Bvh8::fill(const BvhTree& tree, const std::vector<uint32_t>& triangles,
-                const TriangleMesh& mesh, const LeafPackets& leaf) {
-  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  Packet* p = &packets_[leaf.firstPacket];
-  const uint32_t end = leaf.begin + leaf.count;
-  for (uint32_t begin = leaf.begin; begin < end; begin += 4, ++p) {
-    for (auto& vertex : p->p)
-      for (V4& axis : vertex) axis = splat4(kNaN);
-    for (uint32_t& index : p->index) index = 0;
-    for (uint32_t lane = 0; lane < 4 && begin + lane < end; ++lane) {
-      const uint32_t t = triangles[tree.order()[begin + lane]];
-      for (int v = 0; v < 3; ++v) {
-        const Vec3& q = mesh.positions[mesh.indices[3 * size_t(t) + v]];
-        for (int a = 0; a < 3; ++a) p->p[v][a][lane] = q[a];
-      }
-      p->index[lane] = t;
-    }
-  }
-}
 
 std::optional<ShapeHit> Bvh8::intersect(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
   const V4 inv = reciprocals(ray.d);
   const BoxRay box(ray, inv);
   const ShearedRay sheared(ray, inv);
-  float tMax = ray.tMax;
-  // The closest hit so far, in scalars (an optional rebuilt at every hit costs store-forwarding
-  // stalls on return): a hit was found when tMax has come down.
-  float bestE1 = 0, bestE2 = 0, bestDet = 1;
-  const Packet* bestPacket = nullptr;
-  int bestLane = 0;
-  Entry stack[kStackSize];
-  int top = 0;
-  int32_t ref = 0;
-  const Node* nodes = nodes_.data();
   const Packet* packets = packets_.data();
-  while (true) {
-    if (ref >= 0) {
-      const Node& n = nodeAt(nodes, ref);
-      const BoxRay::Entered entered = box.enter(n, tMax);
-      if (const int mask = entered.mask) {
-        ref = descend<true>(n, entered.entry, mask, stack, top, nodes, packets);
-        continue;
-      }
-    } else {
-      const uint32_t code = uint32_t(~ref);
-      const Packet* p = packets + (code >> 4);
-      for (uint32_t k = 0; k < (code & 15); ++k) {
-        const Lanes l = intersectPacket(p[k], sheared, tMax);
-        for (int mask = l.valid; mask; mask &= mask - 1) {
-          const int lane = __builtin_ctz(mask);
-          if (l.t[lane] < tMax) {
-            tMax = l.t[lane];
-            bestE1 = l.e1[lane], bestE2 = l.e2[lane], bestDet = l.det[lane];
-            bestPacket = p + k, bestLane = lane;
-          }
-        }
-      }
-    }
-    // Pop the nearest subtree still in front of the closest hit so far.
-    do {
-      if (top == 0) {
-        if (!(tMax < ray.tMax)) return std::nullopt;
-        return ShapeHit{exactDistance(*bestPacket, bestLane, ray, tMax), bestE1 / bestDet,
-                        bestE2 / bestDet, bestPacket->index[bestLane]};
-      }
-      --top;
-    } while (stack[top].t > tMax);
-    ref = stack[top].ref;
-  }
+  float tMax = ray.tMax;
+  TriangleBest best;
+  closestWalk(
+      nodes_.data(), box, tMax,
+      [&](uint32_t code, float& t) { best.test(packets + first(code), count(code), sheared, t); },
+      [&](uint32_t code) { return reinterpret_cast<const char*>(packets + first(code)); });
+  if (!(tMax < ray.tMax)) return std::nullopt;
+  return best.hit(ray, tMax);
 }
 
 bool Bvh8::occluded(const Ray& ray) const {
@@ -514,32 +484,105 @@ bool Bvh8::occluded(const Ray& ray) const {
   const V4 inv = reciprocals(ray.d);
   const BoxRay box(ray, inv);
   const ShearedRay sheared(ray, inv);
-  Entry stack[kStackSize];
-  int top = 0;
-  int32_t ref = 0;
-  const Node* nodes = nodes_.data();
   const Packet* packets = packets_.data();
-  while (true) {
-    if (ref >= 0) {
-      const Node& n = nodeAt(nodes, ref);
-      const BoxRay::Entered entered = box.enter(n, ray.tMax);
-      if (const int mask = entered.mask) {
-        ref = descend<false>(n, entered.exit, mask, stack, top, nodes, packets);
-        continue;
-      }
-    } else {
-      const uint32_t code = uint32_t(~ref);
-      const Packet* p = packets + (code >> 4);
-      for (uint32_t k = 0; k < (code & 15); ++k)
-        if (intersectPacket(p[k], sheared, ray.tMax).valid) return true;
+  return anyWalk(nodes_.data(), box, ray.tMax, [&](uint32_t code) {
+    const Packet* p = packets + first(code);
+    for (uint32_t k = 0; k < count(code); ++k)
+      if (intersectPacket(p[k], sheared, ray.tMax).valid) return true;
+    return false;
+  });
+}
+
+std::optional<Bvh8::ItemHit> Bvh8::intersectItems(const Ray& ray) const {
+  if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
+  const V4 inv = reciprocals(ray.d);
+  const BoxRay box(ray, inv);
+  const ShearedRay sheared(ray, inv);
+  const SphereRay sphereRay(ray);
+  const Packet* packets = packets_.data();
+  const SpherePacket* spheres = spheres_.data();
+  const ShapeEntry* shapes = shapes_.data();
+  float tMax = ray.tMax;
+  TriangleBest triangle;
+  ItemHit best{{kInfinity}, Kind::kTriangle, 0};
+  const auto leaf = [&](uint32_t code, float& t) {
+    switch (kind(code)) {
+      case Kind::kTriangle:
+        if (triangle.test(packets + first(code), count(code), sheared, t))
+          best.kind = Kind::kTriangle;
+        break;
+      case Kind::kSphere:
+        for (uint32_t k = 0; k < count(code); ++k) {
+          const SpherePacket& p = spheres[first(code) + k];
+          V4 lanes;
+          for (int mask = intersectSpheres(p, sphereRay, t, lanes); mask; mask &= mask - 1) {
+            const int i = __builtin_ctz(mask);
+            if (lanes[i] < t) t = lanes[i], best = {{t}, Kind::kSphere, p.index[i]};
+          }
+        }
+        break;
+      case Kind::kShape:
+        for (uint32_t k = 0; k < count(code); ++k) {
+          const ShapeEntry& e = shapes[first(code) + k];
+          if (const auto h = e.shape->intersect({ray.o, ray.d, t, ray.time}))
+            t = h->t, best = {*h, Kind::kShape, e.index};
+        }
+        break;
     }
-    if (top == 0) return false;
-    ref = stack[--top].ref;
+  };
+  const auto leafAddress = [&](uint32_t code) -> const char* {
+    switch (kind(code)) {
+      case Kind::kTriangle:
+        return reinterpret_cast<const char*>(packets + first(code));
+      case Kind::kSphere:
+        return reinterpret_cast<const char*>(spheres + first(code));
+      default:
+        return reinterpret_cast<const char*>(shapes + first(code));
+    }
+  };
+  closestWalk(nodes_.data(), box, tMax, leaf, leafAddress);
+  if (!(tMax < ray.tMax)) return std::nullopt;
+  if (best.kind == Kind::kTriangle) {
+    const ShapeHit h = triangle.hit(ray, tMax);
+    return ItemHit{h, Kind::kTriangle, h.index};
   }
+  return best;
+}
+
+bool Bvh8::occludedItems(const Ray& ray) const {
+  if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return false;
+  const V4 inv = reciprocals(ray.d);
+  const BoxRay box(ray, inv);
+  const ShearedRay sheared(ray, inv);
+  const SphereRay sphereRay(ray);
+  return anyWalk(nodes_.data(), box, ray.tMax, [&](uint32_t code) {
+    switch (kind(code)) {
+      case Kind::kTriangle: {
+        const Packet* p = packets_.data() + first(code);
+        for (uint32_t k = 0; k < count(code); ++k)
+          if (intersectPacket(p[k], sheared, ray.tMax).valid) return true;
+        return false;
+      }
+      case Kind::kSphere: {
+        const SpherePacket* p = spheres_.data() + first(code);
+        V4 t;
+        for (uint32_t k = 0; k < count(code); ++k)
+          if (intersectSpheres(p[k], sphereRay, ray.tMax, t)) return true;
+        return false;
+      }
+      default: {
+        const ShapeEntry* e = shapes_.data() + first(code);
+        for (uint32_t k = 0; k < count(code); ++k)
+          if (e[k].shape->occluded(ray)) return true;
+        return false;
+      }
+    }
+  });
 }
 
 size_t Bvh8::memoryBytes() const {
-  return nodes_.size() * sizeof(Node) + packets_.size() * sizeof(Packet);
+  return nodes_.size() * sizeof(Node) + packets_.size() * sizeof(Packet) +
+         spheres_.size() * sizeof(SpherePacket) + shapes_.size() * sizeof(ShapeEntry);
 }
 
 }  // namespace kousen

@@ -91,7 +91,48 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   }
   const Bounds3 bounds{xyz(lo), xyz(hi)}, centroids{xyz(cLo), xyz(cHi)};
   const size_t n = end - begin;
+  const auto& kinds = options_.kinds;
+  const bool mixed =
+      !kinds.empty() &&
+      std::any_of(items.begin() + begin + 1, items.begin() + end,
+                  [&](const Item& it) { return kinds[it.index] != kinds[items[begin].index]; });
+  auto children = [&](size_t mid, int axis, bool sahLeaf) {
+    if (n < kParallelItems) {
+      build(items, begin, mid, depth + 1, out, stats);
+      const uint32_t second = build(items, mid, end, depth + 1, out, stats);
+      out[nodeIndex] = {bounds, second, 0, uint8_t(axis), sahLeaf};
+      return nodeIndex;
+    }
+    // The two halves partition disjoint ranges of `items`: build them side by side, the first
+    // straight into `out` (nothing else touches it meanwhile), the second into a vector of its
+    // own, spliced in after (so each node is copied once per parallel level where it is second,
+    // not at every level).
+    Array<Node> right;
+    Stats leftStats, rightStats;
+    right.reserve(2 * (end - mid));
+    parallelInvoke([&] { build(items, begin, mid, depth + 1, out, leftStats); },
+                   [&] { build(items, mid, end, depth + 1, right, rightStats); });
+    const uint32_t second = uint32_t(out.size());
+    for (Node node : right) {
+      if (!node.count) node.offset += second;  // an interior node's second child moves too
+      out.push_back(node);
+    }
+    out[nodeIndex] = {bounds, second, 0, uint8_t(axis), sahLeaf};
+    for (const Stats& s : {leftStats, rightStats}) {
+      stats.leaves += s.leaves;
+      stats.maxLeafSize = std::max(stats.maxLeafSize, s.maxLeafSize);
+      stats.depth = std::max(stats.depth, s.depth);
+    }
+    return nodeIndex;
+  };
+  // A leaf, or where it would mix kinds, the first item's kind and the rest apart.
   auto makeLeaf = [&] {
+    if (mixed) {
+      const uint8_t first = kinds[items[begin].index];
+      const auto it = std::partition(items.begin() + begin, items.begin() + end,
+                                     [&](const Item& item) { return kinds[item.index] == first; });
+      return children(size_t(it - items.begin()), 0, false);
+    }
     out[nodeIndex] = {bounds, uint32_t(begin), uint16_t(n), 0, false};
     ++stats.leaves;
     stats.maxLeafSize = std::max(stats.maxLeafSize, n);
@@ -185,7 +226,7 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   } else {
     const float splitCost = kTraversalCost + bestCost / std::max(area(bounds), 1e-30f);
     sahLeaf = n <= options_.maxLeaf && tests(n) <= splitCost;
-    if (sahLeaf && !options_.splitSahLeaves) return makeLeaf();
+    if (sahLeaf && (mixed || !options_.splitSahLeaves)) return makeLeaf();
     if (sahLeaf) {
       // Split into a full packet and the rest along the best axis, for a wide tree that opens
       // this node (with maxLeaf ≤ 2 packets, that is two leaves and no further work).
@@ -202,33 +243,7 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
       mid = size_t(it - items.begin());
     }
   }
-  if (n < kParallelItems) {
-    build(items, begin, mid, depth + 1, out, stats);
-    const uint32_t second = build(items, mid, end, depth + 1, out, stats);
-    out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis), sahLeaf};
-    return nodeIndex;
-  }
-  // The two halves partition disjoint ranges of `items`: build them side by side, the first
-  // straight into `out` (nothing else touches it meanwhile), the second into a vector of its
-  // own, spliced in after (so each node is copied once per parallel level where it is second,
-  // not at every level).
-  Array<Node> right;
-  Stats leftStats, rightStats;
-  right.reserve(2 * (end - mid));
-  parallelInvoke([&] { build(items, begin, mid, depth + 1, out, leftStats); },
-                 [&] { build(items, mid, end, depth + 1, right, rightStats); });
-  const uint32_t second = uint32_t(out.size());
-  for (Node node : right) {
-    if (!node.count) node.offset += second;  // an interior node's second child moves too
-    out.push_back(node);
-  }
-  out[nodeIndex] = {bounds, second, 0, uint8_t(bestAxis), sahLeaf};
-  for (const Stats& s : {leftStats, rightStats}) {
-    stats.leaves += s.leaves;
-    stats.maxLeafSize = std::max(stats.maxLeafSize, s.maxLeafSize);
-    stats.depth = std::max(stats.depth, s.depth);
-  }
-  return nodeIndex;
+  return children(mid, bestAxis, sahLeaf);
 }
 
 }  // namespace kousen

@@ -39,6 +39,10 @@ class BvhTree {
     // node as one leaf, or opens it where a wide node has child slots to spare: eight boxes
     // cost one test whether they are all used or not.
     bool splitSahLeaves = false;
+    // Optional, one per box: a leaf holds boxes of one kind only (a wide tree's leaf packets
+    // are of one kind). Where the SAH would make a leaf of mixed kinds, the node is split by
+    // kind instead; elsewhere kinds do not change the tree.
+    std::span<const uint8_t> kinds = {};
   };
 
   BvhTree() = default;

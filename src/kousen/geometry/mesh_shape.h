@@ -8,12 +8,15 @@
 
 namespace kousen {
 
-// A whole triangle mesh as one shape, with a bottom-level eight-wide BVH over its triangles:
-// the scene's hierarchy holds the mesh once, and a ray entering its box continues in this tree
-// (accel/bvh8.h). ShapeHit::index is the triangle's index in the mesh.
+// A whole triangle mesh as one shape. ShapeHit::index is the triangle's index in the mesh.
+// A mesh that rays are traced against on its own (an instance's, `kousen trace`'s) has a
+// bottom-level eight-wide BVH over its triangles (accel/bvh8.h); a mesh placed directly in a
+// scene has none, as the scene's tree takes its triangles in (accel/bvh.h), and its
+// intersect() and occluded() then find nothing.
 class MeshShape final : public Shape {
  public:
-  explicit MeshShape(std::shared_ptr<const TriangleMesh> mesh);
+  enum class Tree { kOwn, kInScene };
+  explicit MeshShape(std::shared_ptr<const TriangleMesh> mesh, Tree tree = Tree::kOwn);
 
   std::optional<ShapeHit> intersect(const Ray& ray) const override { return tree_.intersect(ray); }
   bool occluded(const Ray& ray) const override { return tree_.occluded(ray); }
@@ -30,7 +33,9 @@ class MeshShape final : public Shape {
   }
 
   const TriangleMesh& mesh() const { return *mesh_; }
-  // Triangles left out of the tree because they have no area (they can never be hit).
+  // The triangles with area, in the mesh's order: those a tree holds (the others can never be
+  // hit).
+  std::vector<uint32_t> trianglesWithArea() const;
   size_t degenerateCount() const { return degenerate_; }
   size_t memoryBytes() const { return tree_.memoryBytes(); }
   double sahCost() const { return tree_.sahCost(); }

@@ -12,18 +12,6 @@ Plane::Plane(const Vec3& point, const Vec3& normal) : point_(point), normal_(nor
   bitangent_ = cross(normal_, tangent_);
 }
 
-std::optional<ShapeHit> Plane::intersect(const Ray& ray) const {
-  const float denom = dot(ray.d, normal_);
-  if (denom == 0) return std::nullopt;
-  const Vec3 toPlane = point_ - ray.o;
-  const float num = dot(toPlane, normal_);
-  const float t = num / denom;
-  if (!(t > 0 && t < ray.tMax)) return std::nullopt;
-  // The signed distance `num` is only known to within the rounding of point − o.
-  if (std::abs(num) <= gamma(4) * dot(abs(normal_), abs(point_) + abs(ray.o))) return std::nullopt;
-  return ShapeHit{t};
-}
-
 SurfaceInteraction Plane::surface(const Ray& ray, const ShapeHit& hit, bool) const {
   Vec3 p = ray.at(hit.t);
   p -= normal_ * dot(p - point_, normal_);  // project onto the plane

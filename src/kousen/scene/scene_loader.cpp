@@ -408,7 +408,7 @@ class Loader {
     mesh->indices = {0, 1, 2};
     if (auto t = n.find("transform")) mesh->apply(readTransform(*t));
     if (mesh->isDegenerate(0)) vs.fail("the triangle is degenerate (zero area)");
-    add(std::make_unique<MeshShape>(std::move(mesh)), materialRef(n["material"]));
+    add(std::make_unique<MeshShape>(std::move(mesh), placedTree()), materialRef(n["material"]));
   }
 
   void readMetaballs(const JsonNode& n) {
@@ -568,8 +568,15 @@ class Loader {
     const Material* const* parts;
   };
 
-  PlacedMesh buildMesh(MeshDefinition&& d) {
-    auto shape = std::make_unique<MeshShape>(std::move(d.mesh));
+  // A mesh placed directly goes into the scene's tree, triangle by triangle (the linear
+  // aggregate, which has none, asks the mesh itself); an instanced one keeps a tree of its own.
+  MeshShape::Tree placedTree() const {
+    return scene_.settings.accelerator == AcceleratorKind::kBvh ? MeshShape::Tree::kInScene
+                                                                : MeshShape::Tree::kOwn;
+  }
+
+  PlacedMesh buildMesh(MeshDefinition&& d, MeshShape::Tree tree) {
+    auto shape = std::make_unique<MeshShape>(std::move(d.mesh), tree);
     const Material* first = d.faces[0];
     const bool uniform =
         std::all_of(d.faces.begin(), d.faces.end(), [&](const Material* m) { return m == first; });
@@ -590,7 +597,7 @@ class Loader {
         if (!d.mesh->isDegenerate(t)) add(std::make_unique<Triangle>(d.mesh, t), d.faces[t]);
       return;
     }
-    const PlacedMesh m = buildMesh(std::move(d));
+    const PlacedMesh m = buildMesh(std::move(d), placedTree());
     primitives_.push_back({m.shape, m.uniform, m.parts});
   }
 
@@ -602,7 +609,7 @@ class Loader {
       const JsonNode d = n[name];
       d.allowKeys({"file", "positions", "indices", "normals", "uvs", "material", "transform",
                    "reverse_winding", "face_normals"});
-      meshes_.emplace(name, buildMesh(readMeshFileNode(d)));
+      meshes_.emplace(name, buildMesh(readMeshFileNode(d), MeshShape::Tree::kOwn));
     }
   }
 
