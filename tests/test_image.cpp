@@ -1,15 +1,21 @@
 #include <gtest/gtest.h>
 #include <jpeglib.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "kousen/image/compare.h"
 #include "kousen/image/image_io.h"
 #include "kousen/scene/error.h"
+#include "kousen/util/atomic_file.h"
+#include "test_util.h"
 
 namespace kousen {
 namespace {
@@ -176,6 +182,33 @@ TEST(ImageIo, FailedWriteLeavesTheOldFileAlone) {
   for (const auto& entry : fs::directory_iterator(fs::temp_directory_path()))
     EXPECT_EQ(entry.path().filename().string().find(".kousen-keep.png.kousen-"), std::string::npos)
         << "temporary file left behind";
+}
+
+// Writing through a symbolic link replaces its target and keeps the link; writing to a path
+// that is not a regular file (a pipe here, /dev/null in use) writes into it and leaves it what
+// it was, where renaming a finished file over it would have put a file in its place.
+TEST(AtomicFile, FollowsLinksAndWritesIntoDevicesAndPipes) {
+  const fs::path dir = test::tempDir("atomic-file");
+  const fs::path target = dir / "target.txt", link = dir / "link.txt", fifo = dir / "pipe";
+  writeTextAtomically(target, "old");
+  fs::remove(link);
+  fs::create_symlink(target, link);
+  writeTextAtomically(link, "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link)));
+  std::ifstream in(target);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "new");
+
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] {
+    std::ifstream pipe(fifo);
+    received.assign(std::istreambuf_iterator<char>(pipe), {});
+  });
+  writeTextAtomically(fifo, "through the pipe");
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
 }
 
 }  // namespace
