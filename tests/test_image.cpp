@@ -2,6 +2,7 @@
 #include <jpeglib.h>
 #include <sys/stat.h>
 
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -69,6 +70,25 @@ TEST(ImageIo, PngIsClampedSrgb) {
   EXPECT_EQ(encodeSrgb8(0.5f), 188);  // the sRGB curve, not a plain ×255
   EXPECT_EQ(encodeSrgb8(7.0f), 255);
   EXPECT_EQ(encodeSrgb8(std::nanf("")), 0);
+}
+
+// The table encoder gives the transfer function's own code for every float tried: a dense grid
+// of [0, 1] (every 256th float), a few ulps around each code's threshold, and out-of-range
+// values (clamped; NaN as 0).
+TEST(ImageIo, TableSrgbEncodingEqualsTheFunction) {
+  const uint32_t one = std::bit_cast<uint32_t>(1.0f);
+  for (uint32_t bits = 0; bits <= one; bits += 256) {
+    const float v = std::bit_cast<float>(bits);
+    ASSERT_EQ(encodeSrgb8Fast(v), encodeSrgb8(v)) << v;
+  }
+  for (uint32_t bits = 0; bits < one; bits += 997) {  // past each threshold by a few ulps
+    const float v = std::bit_cast<float>(bits);
+    if (encodeSrgb8(v) == encodeSrgb8(std::bit_cast<float>(bits + 997))) continue;
+    for (uint32_t b = bits; b <= bits + 997; ++b)
+      ASSERT_EQ(encodeSrgb8Fast(std::bit_cast<float>(b)), encodeSrgb8(std::bit_cast<float>(b)));
+  }
+  for (const float v : {-1.0f, -0.0f, 1.0f, 1.5f, 1e30f, std::nanf("")})
+    EXPECT_EQ(encodeSrgb8Fast(v), encodeSrgb8(v)) << v;
 }
 
 TEST(ImageIo, DataEncodingIsLinear) {

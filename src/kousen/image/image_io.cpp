@@ -11,12 +11,14 @@
 #include <png.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -71,7 +73,7 @@ void writePng(const Image& image, const std::filesystem::path& path, Encoding en
   for (size_t i = 0; i < image.pixels.size(); ++i)
     for (int c = 0; c < 3; ++c) {
       const float v = image.pixels[i][c];
-      rgb[3 * i + c] = encoding == Encoding::kColour ? encodeSrgb8(v)
+      rgb[3 * i + c] = encoding == Encoding::kColour ? encodeSrgb8Fast(v)
                                                      : uint8_t(std::lround(clamp01(v) * 255.0f));
     }
   FilePtr f = openFile(path, "wb");
@@ -85,6 +87,12 @@ void writePng(const Image& image, const std::filesystem::path& path, Encoding en
     throw std::runtime_error(fmt::format("{}: PNG write failed: {}", path.string(), pngMessage));
   }
   png_init_io(png, f.get());
+  // For speed over size: zlib's fastest level with every row Sub-filtered writes the lecture
+  // scene's 1280 × 720 in a quarter of the time of the defaults (level 6, filters chosen row by
+  // row), 35% larger (docs/performance.md). A render's image is rewritten at every preview, and
+  // EXR is there for the archive.
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   if (encoding == Encoding::kColour) png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
@@ -388,6 +396,36 @@ uint8_t encodeSrgb8(float linear) {
   const float v = clamp01(linear);
   const float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
   return uint8_t(std::lround(s * 255.0f));
+}
+
+uint8_t encodeSrgb8Fast(float linear) {
+  // threshold[k]: the least float that encodes to k or more (encodeSrgb8 rises with its
+  // argument), found by bisection on the floats' bits; start[b]: the code at the start of
+  // bin b of [0, 1], from which a scan over at most a few thresholds finds the code.
+  constexpr int kBins = 4096;
+  struct Table {
+    float threshold[257];
+    uint8_t start[kBins + 1];
+  };
+  static const Table table = [] {
+    Table t{};
+    for (int k = 1; k <= 255; ++k) {
+      uint32_t lo = 0, hi = std::bit_cast<uint32_t>(1.0f);  // encode(lo) < k ≤ encode(hi)
+      while (hi - lo > 1) {
+        const uint32_t mid = lo + (hi - lo) / 2;
+        (encodeSrgb8(std::bit_cast<float>(mid)) >= k ? hi : lo) = mid;
+      }
+      t.threshold[k] = std::bit_cast<float>(hi);
+    }
+    t.threshold[0] = -std::numeric_limits<float>::infinity();
+    t.threshold[256] = std::numeric_limits<float>::infinity();
+    for (int b = 0; b <= kBins; ++b) t.start[b] = encodeSrgb8(float(b) / kBins);
+    return t;
+  }();
+  const float v = clamp01(linear);
+  int k = table.start[int(v * kBins)];
+  while (v >= table.threshold[k + 1]) ++k;
+  return uint8_t(k);
 }
 
 float decodeSrgb8(uint8_t value) {

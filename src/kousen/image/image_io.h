@@ -23,12 +23,16 @@ void writeImage(const Image& image, const std::filesystem::path& path,
 // The largest width or height read or written (the render resolution limit too).
 constexpr int kMaxImageSide = 1 << 15;
 
-// Reads PNG (decoded from sRGB to linear), EXR, PFM and Radiance HDR (RGBE, flat or RLE). Throws InputError naming the file for a
-// missing, unreadable, malformed or truncated image, and for one whose header claims more
-// pixels than the file could hold, before allocating them.
+// Reads PNG (decoded from sRGB to linear), EXR, PFM and Radiance HDR (RGBE, flat or RLE). Throws
+// InputError naming the file for a missing, unreadable, malformed or truncated image, and for one
+// whose header claims more pixels than the file could hold, before allocating them.
 Image readImage(const std::filesystem::path& path);
 
+// Linear to 8-bit sRGB (the transfer function, rounded to nearest), and back.
 uint8_t encodeSrgb8(float linear);
 float decodeSrgb8(uint8_t value);
+// encodeSrgb8 by table, to the same value for every float: a PNG's worth of pow() calls took
+// longer than compressing it.
+uint8_t encodeSrgb8Fast(float linear);
 
 }  // namespace kousen
