@@ -12,20 +12,16 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-// The entry i with cdf[i−1] ≤ u < cdf[i], and u rescaled into [0, 1) within that interval for
-// reuse.
-size_t pick(const GuidedCdf& cdf, float* u) {
-  const size_t i = cdf.find(*u);
-  const float lo = cdf.lower(i), hi = cdf[i];
-  *u = hi > lo ? std::min((*u - lo) / (hi - lo), 0.99999994f) : 0.5f;
-  return i;
+// u rescaled into [0, 1) within the interval [lo, hi) it fell in, for reuse.
+float remainder(float u, float lo, float hi) {
+  return hi > lo ? std::min((u - lo) / (hi - lo), 0.99999994f) : 0.5f;
 }
 
 }  // namespace
 
-EnvironmentMap::EnvironmentMap(Image image, float scale) : image_(std::move(image)), scale_(scale) {
-  const int w = image_.width, h = image_.height;
-  texelPdf_.resize(size_t(w) * h);
+EnvironmentMap::EnvironmentMap(Image image, float scale)
+    : width_(image.width), height_(image.height), texels_(size_t(image.width) * image.height) {
+  const int w = width_, h = height_;
   // Sums in double, normalized before they become floats: a float EXR may hold values near
   // FLT_MAX, whose sums a float could not represent.
   std::vector<double> weight(size_t(w) * h), rowSum(h);
@@ -33,25 +29,30 @@ EnvironmentMap::EnvironmentMap(Image image, float scale) : image_(std::move(imag
   for (int y = 0; y < h; ++y) {
     const double sinTheta = std::sin(kPi * (y + 0.5) / double(h));
     for (int x = 0; x < w; ++x) {
-      const Rgb c = image_.at(x, y);
+      const Rgb c = image.at(x, y);
       weight[size_t(y) * w + x] = isFinite(c) ? std::max(0.0, double(luminance(c))) * sinTheta : 0;
       rowSum[y] += weight[size_t(y) * w + x];
+      texels_[size_t(y) * w + x].radiance = isFinite(c) ? c * scale : Rgb{0.0f};
     }
     total += rowSum[y];
   }
+  // A texel's (θ, φ) area is (π/h)(2π/w), its solid angle that times sin θ.
+  const double perArea = double(w) * double(h) / (2 * double(kPi) * double(kPi));
   double rows = 0;
   std::vector<float> rowCdf(h);
-  columns_.reserve(h);
   for (int y = 0; y < h; ++y) {
+    Texel* row = &texels_[size_t(y) * w];
     double run = 0;
-    std::vector<float> cdf(w);
     for (int x = 0; x < w; ++x) {
       const size_t i = size_t(y) * w + x;
       run += weight[i];
-      cdf[x] = rowSum[y] > 0 ? float(run / rowSum[y]) : float(x + 1) / float(w);
-      texelPdf_[i] = total > 0 ? float(weight[i] / total) : 1.0f / float(size_t(w) * h);
+      row[x].cdf = rowSum[y] > 0 ? float(run / rowSum[y]) : float(x + 1) / float(w);
+      const double p = total > 0 ? weight[i] / total : 1.0 / double(size_t(w) * h);
+      row[x].density = float(p * perArea);
     }
-    columns_.emplace_back(std::move(cdf));
+    GuidedCdf::fillGuide(
+        uint32_t(w), [&](uint32_t x) { return row[x].cdf; },
+        [&](uint32_t k, uint32_t x) { row[k].guide = x; });
     rows += rowSum[y];
     rowCdf[y] = total > 0 ? float(rows / total) : float(y + 1) / float(h);
   }
@@ -64,25 +65,27 @@ void EnvironmentMap::texel(const Vec3& d, int* x, int* y) const {
   const float theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
   const float phi = std::atan2(n.x, -n.z);  // 0 looking along −z, the image's centre
   const float u = (phi + kPi) / (2 * kPi), v = theta / kPi;
-  *x = std::clamp(int(u * float(image_.width)), 0, image_.width - 1);
-  *y = std::clamp(int(v * float(image_.height)), 0, image_.height - 1);
+  *x = std::clamp(int(u * float(width_)), 0, width_ - 1);
+  *y = std::clamp(int(v * float(height_)), 0, height_ - 1);
 }
 
 EnvironmentMap::Sample EnvironmentMap::sample(const Vec2& uv) const {
-  const int w = image_.width, h = image_.height;
+  const int w = width_, h = height_;
   float v = uv.x, u = uv.y;
-  const size_t y = pick(rows_, &v);
-  const size_t x = pick(columns_[y], &u);
+  const uint32_t y = rows_.find(v);
+  v = remainder(v, rows_.lower(y), rows_[y]);
+  const Texel* row = &texels_[size_t(y) * w];
+  const uint32_t x = GuidedCdf::find(
+      u, uint32_t(w), [&](uint32_t i) { return row[i].cdf; },
+      [&](uint32_t k) { return row[k].guide; });
+  u = remainder(u, x ? row[x - 1].cdf : 0.0f, row[x].cdf);
   // A uniform point within the texel (the rescaled remainders of u and v): θ = π(y + v)/h and
   // φ + π = 2π(x + u)/w, whose cosines and sines cosSinTurn gives without libm.
   const Vec2 theta = cosSinTurn((float(y) + v) / float(2 * h));
   const Vec2 phiTurned = cosSinTurn((float(x) + u) / float(w));  // (−cos φ, −sin φ)
   const float sinTheta = theta.y;
   const Vec3 wi{-sinTheta * phiTurned.y, theta.x, sinTheta * phiTurned.x};
-  const float p = texelPdf_[y * size_t(w) + x];
-  const float pdf = sinTheta > 0 ? p * float(w) * float(h) / (2 * kPi * kPi * sinTheta) : 0;
-  const Rgb c = image_.at(int(x), int(y));
-  return {wi, isFinite(c) ? c * scale_ : Rgb{0.0f}, pdf};
+  return {wi, row[x].radiance, sinTheta > 0 ? row[x].density / sinTheta : 0};
 }
 
 EnvironmentMap::Lookup EnvironmentMap::lookup(const Vec3& direction) const {
@@ -91,11 +94,8 @@ EnvironmentMap::Lookup EnvironmentMap::lookup(const Vec3& direction) const {
   const Vec3 n = normalize(direction);
   // From x and z rather than as √(1 − y²), which cancels near the poles.
   const float sinTheta = std::sqrt(n.x * n.x + n.z * n.z);
-  const float p = texelPdf_[size_t(y) * image_.width + x];
-  const Rgb c = image_.at(x, y);
-  return {isFinite(c) ? c * scale_ : Rgb{0.0f},
-          sinTheta > 0 ? p * float(image_.width) * float(image_.height) / (2 * kPi * kPi * sinTheta)
-                       : 0};
+  const Texel& t = texels_[size_t(y) * width_ + x];
+  return {t.radiance, sinTheta > 0 ? t.density / sinTheta : 0};
 }
 
 namespace {

@@ -33,14 +33,21 @@ class EnvironmentMap {
   Sample sample(const Vec2& u) const;
 
  private:
-  // The texel a direction falls in, and its polar angle's sine.
+  // The texel a direction falls in.
   void texel(const Vec3& d, int* x, int* y) const;
 
-  Image image_;
-  float scale_;
-  GuidedCdf rows_;                  // marginal over rows
-  std::vector<GuidedCdf> columns_;  // per row, conditional over its columns
-  std::vector<float> texelPdf_;     // discrete probability of each texel
+  // What a sample or a lookup reads of a texel, side by side (one cache line, mostly: on a
+  // large map each of them is a miss). Row y's conditional CDF over its columns and its guide
+  // (GuidedCdf::find) are the texels' `cdf` and `guide` of that row.
+  struct Texel {
+    float cdf;
+    uint32_t guide;
+    float density;  // probability / the texel's (θ, φ) area: pdf = density / sin θ
+    Rgb radiance;   // scaled; non-finite values are black
+  };
+  int width_, height_;
+  GuidedCdf rows_;  // marginal over rows
+  std::vector<Texel> texels_;
 };
 
 // How an environment image covers the sphere: Kousen's equirectangular layout above, or
