@@ -359,7 +359,13 @@ inline V4 vsqrt(V4 v) {
   const V4 c = (lenF - p.radius) * (lenF + p.radius);
   const V4 along = b / r.a;
   const V4 l[3] = {f[0] - r.d[0] * along, f[1] - r.d[1] * along, f[2] - r.d[2] * along};
-  const V4 lenL = vsqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+  const V4 l2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+  // Most spheres of a leaf the ray enters it misses: a line farther from the centre than the
+  // radius by more than the roundings of |l|² and r² can move makes √|l|² > r, a negative
+  // discriminant below, without the roots' square roots and divisions. (NaN lanes, unused
+  // ones, are let go here too.)
+  if (!bits(l2 <= p.radius * p.radius * splat4(1 + 0x1p-18f))) return 0;
+  const V4 lenL = vsqrt(l2);
   const V4 disc = r.a * (p.radius - lenL) * (p.radius + lenL);
   const M4 sign = M4(splat4(-0.0f));
   const V4 q = -b - V4((M4(vsqrt(disc)) & ~sign) | (M4(b) & sign));  // −B − copysign(√disc, B)
