@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -44,6 +45,18 @@ TEST(Sobol, FirstTwoDimensionsAreA02Sequence) {
   expectNet(points, 8);
   EXPECT_EQ(sobol0(1), 1u << 31);  // 1/2
   EXPECT_EQ(sobol1(2), 3u << 30);  // 3/4: the second row of Pascal's triangle
+}
+
+// The first dimension is the index bit-reversed (the radical inverse in base 2), whichever
+// instructions reverse it (GFNI's affine transform where the machine has it).
+TEST(Sobol, FirstDimensionIsTheIndexReversed) {
+  std::mt19937 rng(3);
+  for (int i = 0; i < 100000; ++i) {
+    const uint32_t x = i < 64 ? uint32_t(i) : uint32_t(rng());
+    uint32_t reversed = 0;
+    for (int b = 0; b < 32; ++b) reversed |= (x >> b & 1u) << (31 - b);
+    ASSERT_EQ(sobol0(x), reversed) << x;
+  }
 }
 
 TEST(Sampler, EveryPairIsAnOwenScrambledNetOverPowerOfTwoPrefixes) {

@@ -1,15 +1,30 @@
 #include "kousen/render/sampler.h"
 
 #include <array>
+#include <type_traits>
 #include <utility>
 
 #include "kousen/math/hash.h"
+
+#ifdef __GFNI__
+#include <immintrin.h>
+#endif
 
 namespace kousen {
 
 namespace {
 
 constexpr uint32_t reverseBits(uint32_t x) {
+#ifdef __GFNI__
+  // Three reversals a pair: with GFNI, the bits of each byte are reversed by one affine
+  // transform over GF(2) (the anti-diagonal matrix), where the shifts and masks take twelve
+  // instructions.
+  if (!std::is_constant_evaluated()) {
+    const __m128i bytes = _mm_gf2p8affine_epi64_epi8(
+        _mm_cvtsi32_si128(int(x)), _mm_set1_epi64x(int64_t(0x8040201008040201ull)), 0);
+    return __builtin_bswap32(uint32_t(_mm_cvtsi128_si32(bytes)));
+  }
+#endif
   x = __builtin_bswap32(x);
   x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
   x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
