@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/sphere.h"
@@ -37,6 +39,70 @@ TEST(Polynomial, CloseRootsAreNotSteppedOver) {
   const auto r = firstCrossing(p, 0, 3);
   ASSERT_TRUE(r);
   EXPECT_NEAR(*r, a, 1e-10);  // the root's conditioning: |p'| ≈ 2e-5 there
+}
+
+// Random polynomials of degree 2 to 6 made from their roots (real ones, some double, and
+// complex pairs), searched from 0: the first crossing is the least real root of odd
+// multiplicity in (0, hi], whichever way it is isolated (most pieces are decided by their
+// control points, the rest through the derivatives). A double root's coefficients, rounded,
+// may part it into two roots a hair apart: a crossing found there is one of the rounded
+// polynomial, and counts.
+TEST(Polynomial, FirstCrossingIsTheLeastOddRootOnRandomPolynomials) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 3), im(0.2, 1);
+  std::uniform_int_distribution<int> kind(0, 3);
+  int found = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Polynomial p;
+    p.degree = 0;
+    p.c[0] = trial % 2 ? 1 : -2.5;
+    std::vector<double> odd, twice;  // real roots of odd multiplicity, and double ones
+    const auto times = [&](const std::array<double, 3>& q, int degree) {  // p ·= q
+      Polynomial r;
+      r.degree = p.degree + degree;
+      for (int i = 0; i <= p.degree; ++i)
+        for (int j = 0; j <= degree; ++j) r.c[i + j] += p.c[i] * q[j];
+      p = r;
+    };
+    while (p.degree < 6) {
+      const int k = kind(rng);
+      if (k == 3 && p.degree <= 4) {  // a complex pair a ± bi: x² − 2a x + a² + b²
+        const double a = u(rng), b = im(rng);
+        times({a * a + b * b, -2 * a, 1}, 2);
+      } else if (k == 2 && p.degree <= 4) {  // a double root: touched, not crossed
+        const double r = u(rng);
+        times({r * r, -2 * r, 1}, 2);
+        twice.push_back(r);
+      } else {
+        const double r = u(rng);
+        times({-r, 1, 0}, 1);
+        odd.push_back(r);
+      }
+      if (p.degree >= 2 && kind(rng) == 0) break;
+    }
+    const double hi = 2.5;
+    double want = kInfinity;
+    for (double r : odd)
+      if (r > 0 && r <= hi) want = std::min(want, r);
+    // Roots close to each other or to a double root are ill-conditioned: skip those.
+    std::sort(odd.begin(), odd.end());
+    bool close = false;
+    for (size_t i = 1; i < odd.size(); ++i) close |= odd[i] - odd[i - 1] < 1e-2;
+    for (double r : twice) close |= std::abs(r - want) < 1e-2;
+    if (close || std::abs(want) < 1e-3) continue;
+    const auto got = firstCrossing(p, 0, hi);
+    if (got && std::any_of(twice.begin(), twice.end(),
+                           [&](double r) { return std::abs(*got - r) < 1e-3 && r < want; }))
+      continue;  // a double root parted by rounding
+    if (want == kInfinity) {
+      EXPECT_FALSE(got) << "trial " << trial << " found " << *got;
+      continue;
+    }
+    ASSERT_TRUE(got) << "trial " << trial << " missed " << want;
+    EXPECT_NEAR(*got, want, 1e-8 * (1 + want)) << "trial " << trial;
+    ++found;
+  }
+  EXPECT_GT(found, 5000);
 }
 
 // The radius where one ball's field equals T: f(y) = T/s with y = r²/R².

@@ -1,5 +1,6 @@
 #include "kousen/math/polynomial.h"
 
+#include <array>
 #include <cmath>
 
 namespace kousen {
@@ -15,8 +16,8 @@ Polynomial derivative(const Polynomial& p) {
   return d;
 }
 
-// The root of p in [a, b], given that p is monotonic there and p(a), p(b) differ in sign (or
-// p(b) = 0).
+// The root of p in [a, b], given that p(a), p(b) differ in sign (or p(b) = 0) and p has one
+// root there (it is monotonic there, or its control points say so).
 double refine(const Polynomial& p, const Polynomial& dp, double a, double b, int signA) {
   double x = 0.5 * (a + b);
   for (int i = 0; i < 100; ++i) {
@@ -62,9 +63,64 @@ int crossings(const Polynomial& p, double lo, double hi, double* out, bool first
   return count;
 }
 
+// What the control points of p on [0, hi] say (its Bernstein form: there p is a mean of them
+// with weights ≥ 0): kNone when all are of one sign beyond their
+// rounding (p keeps that sign: no crossing), kOne when they change sign exactly once, all
+// beyond their rounding (Descartes' rule of signs for the Bernstein basis: exactly one root in
+// (0, hi)), else kUnknown.
+enum class Control { kNone, kOne, kUnknown };
+
+Control controlPoints(const Polynomial& p, double hi) {
+  const int n = p.degree;
+  // a_i: p's coefficients for x = s / hi ∈ [0, 1]; b_k = Σ_{i ≤ k} C(k, i) / C(n, i) · a_i.
+  double a[kMaxPolyDegree + 1], scale = 1;
+  for (int i = 0; i <= n; ++i) a[i] = p.c[i] * scale, scale *= hi;
+  static constexpr auto kBinomial = [] {
+    std::array<std::array<double, kMaxPolyDegree + 1>, kMaxPolyDegree + 1> c{};
+    for (int k = 0; k <= kMaxPolyDegree; ++k) {
+      c[k][0] = 1;
+      for (int i = 1; i <= k; ++i) c[k][i] = c[k][i - 1] * (k - i + 1) / i;
+    }
+    return c;
+  }();
+  // Each term rounds at most 2n + 3 times on its way (the powers of hi, the weights, the
+  // products, the sum).
+  const double gamma = (2 * n + 4) * 0x1p-53 / (1 - (2 * n + 4) * 0x1p-53);
+  int signs = 0, previous = 0;
+  for (int k = 0; k <= n; ++k) {
+    double b = 0, bound = 0;
+    for (int i = 0; i <= k; ++i) {
+      const double term = kBinomial[k][i] / kBinomial[n][i] * a[i];
+      b += term, bound += std::abs(term);
+    }
+    const int s = b > gamma * bound ? 1 : b < -gamma * bound ? -1 : 0;
+    if (s == 0) return Control::kUnknown;
+    signs += previous != 0 && s != previous;
+    previous = s;
+  }
+  return signs == 0 ? Control::kNone : signs == 1 ? Control::kOne : Control::kUnknown;
+}
+
 }  // namespace
 
 std::optional<double> firstCrossing(const Polynomial& p, double lo, double hi) {
+  // The control points decide most pieces at once, from a piece's start (the metaball
+  // intersector's): none, or one crossing to narrow down. The rest are isolated through the
+  // derivatives.
+  if (lo == 0 && hi > 0 && p.degree >= 1) {
+    switch (controlPoints(p, hi)) {
+      case Control::kNone:
+        return std::nullopt;
+      case Control::kOne: {
+        const double fa = p(0), fb = p(hi);
+        if (sign(fa) != 0 && fb != 0 && sign(fa) != sign(fb))
+          return refine(p, derivative(p), 0, hi, sign(fa));
+        break;
+      }
+      case Control::kUnknown:
+        break;
+    }
+  }
   double root;
   if (crossings(p, lo, hi, &root, true) == 0) return std::nullopt;
   return root;
