@@ -10,6 +10,9 @@ namespace kousen {
 
 namespace {
 
+// Groups of up to this many balls are searched ball by ball rather than through their tree.
+constexpr size_t kFewBalls = 8;
+
 // The kernel's coefficients in y, and of its derivative df/dy.
 struct KernelPoly {
   std::array<double, 4> f;
@@ -98,7 +101,7 @@ std::optional<ShapeHit> Metaballs::intersect(const Ray& ray) const {
 
   // 1. The balls whose influence sphere the ray crosses, with their parameter intervals.
   const KernelPoly k = kernelPoly(kernel_);
-  tree_.traverse(ray, ray.tMax, [&](uint32_t slot) {
+  const auto span = [&](uint32_t slot) {
     const Ball& b = balls_[slot];
     const double f[3] = {o[0] - b.center.x, o[1] - b.center.y, o[2] - b.center.z};
     const double fd = f[0] * d[0] + f[1] * d[1] + f[2] * d[2];
@@ -123,7 +126,14 @@ std::optional<ShapeHit> Metaballs::intersect(const Ray& ray) const {
     }
     spans.push_back({t0, t1, peak, slot});
     return false;
-  });
+  };
+  // A few balls are tested one after the other: their boxes would cost as much as they do.
+  if (balls_.size() <= kFewBalls) {
+    if (!isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
+    for (uint32_t slot = 0; slot < balls_.size(); ++slot) span(slot);
+  } else {
+    tree_.traverse(ray, ray.tMax, span);
+  }
   if (spans.empty()) return std::nullopt;
 
   // 2. Sweep the pieces between interval ends in order, keeping the set of balls in effect.
@@ -178,6 +188,17 @@ std::optional<ShapeHit> Metaballs::intersect(const Ray& ray) const {
       const double A = dd * inv;
       const double B = 2 * (g[0] * d[0] + g[1] * d[1] + g[2] * d[2]) * inv;
       const double C = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * inv;
+      if (kernel_ == Kernel::kQuartic) {
+        // (1 − y)² expanded at once, from 1 − C rather than through C² − 2C + 1, which
+        // cancels near the influence sphere's edge (C near 1).
+        const double g0 = 1 - C, g1 = -B, g2 = -A, s = b.strength;
+        p.c[0] += s * (g0 * g0);
+        p.c[1] += s * (2 * g0 * g1);
+        p.c[2] += s * (g1 * g1 + 2 * g0 * g2);
+        p.c[3] += s * (2 * g1 * g2);
+        p.c[4] += s * (g2 * g2);
+        continue;
+      }
       // f(y(s)) by Horner's scheme on polynomials in s.
       std::array<double, kMaxPolyDegree + 1> acc{};
       acc[0] = k.f[k.degree];

@@ -63,64 +63,109 @@ int crossings(const Polynomial& p, double lo, double hi, double* out, bool first
   return count;
 }
 
-// What the control points of p on [0, hi] say (its Bernstein form: there p is a mean of them
-// with weights ≥ 0): kNone when all are of one sign beyond their
-// rounding (p keeps that sign: no crossing), kOne when they change sign exactly once, all
-// beyond their rounding (Descartes' rule of signs for the Bernstein basis: exactly one root in
-// (0, hi)), else kUnknown.
-enum class Control { kNone, kOne, kUnknown };
+// p's control points on an interval (its Bernstein form: there p is a mean of them with
+// weights ≥ 0), each with a bound on its rounding.
+struct ControlPoints {
+  double b[kMaxPolyDegree + 1], error[kMaxPolyDegree + 1];
+  int n;
 
-Control controlPoints(const Polynomial& p, double hi) {
-  const int n = p.degree;
-  // a_i: p's coefficients for x = s / hi ∈ [0, 1]; b_k = Σ_{i ≤ k} C(k, i) / C(n, i) · a_i.
-  double a[kMaxPolyDegree + 1], scale = 1;
-  for (int i = 0; i <= n; ++i) a[i] = p.c[i] * scale, scale *= hi;
-  static constexpr auto kBinomial = [] {
-    std::array<std::array<double, kMaxPolyDegree + 1>, kMaxPolyDegree + 1> c{};
-    for (int k = 0; k <= kMaxPolyDegree; ++k) {
-      c[k][0] = 1;
-      for (int i = 1; i <= k; ++i) c[k][i] = c[k][i - 1] * (k - i + 1) / i;
+  ControlPoints() = default;
+  // On [0, hi]: b_k = Σ_{i ≤ k} C(k, i) / C(n, i) · a_i with a_i = c_i · hi^i, the coefficients
+  // for x = s / hi ∈ [0, 1].
+  ControlPoints(const Polynomial& p, double hi) : n(p.degree) {
+    static constexpr auto kBinomial = [] {
+      std::array<std::array<double, kMaxPolyDegree + 1>, kMaxPolyDegree + 1> c{};
+      for (int k = 0; k <= kMaxPolyDegree; ++k) {
+        c[k][0] = 1;
+        for (int i = 1; i <= k; ++i) c[k][i] = c[k][i - 1] * (k - i + 1) / i;
+      }
+      return c;
+    }();
+    double a[kMaxPolyDegree + 1], scale = 1;
+    for (int i = 0; i <= n; ++i) a[i] = p.c[i] * scale, scale *= hi;
+    // Each term rounds at most 2n + 3 times on its way (the powers of hi, the weights, the
+    // products, the sum).
+    const double gamma = (2 * n + 4) * 0x1p-53 / (1 - (2 * n + 4) * 0x1p-53);
+    for (int k = 0; k <= n; ++k) {
+      double sum = 0, bound = 0;
+      for (int i = 0; i <= k; ++i) {
+        const double term = kBinomial[k][i] / kBinomial[n][i] * a[i];
+        sum += term, bound += std::abs(term);
+      }
+      b[k] = sum, error[k] = gamma * bound;
     }
-    return c;
-  }();
-  // Each term rounds at most 2n + 3 times on its way (the powers of hi, the weights, the
-  // products, the sum).
-  const double gamma = (2 * n + 4) * 0x1p-53 / (1 - (2 * n + 4) * 0x1p-53);
-  int signs = 0, previous = 0;
-  for (int k = 0; k <= n; ++k) {
-    double b = 0, bound = 0;
-    for (int i = 0; i <= k; ++i) {
-      const double term = kBinomial[k][i] / kBinomial[n][i] * a[i];
-      b += term, bound += std::abs(term);
-    }
-    const int s = b > gamma * bound ? 1 : b < -gamma * bound ? -1 : 0;
-    if (s == 0) return Control::kUnknown;
-    signs += previous != 0 && s != previous;
-    previous = s;
   }
-  return signs == 0 ? Control::kNone : signs == 1 ? Control::kOne : Control::kUnknown;
+
+  // The two halves (de Casteljau): each point a mean of two, its error at most theirs plus
+  // its own rounding.
+  void split(ControlPoints& left, ControlPoints& right) const {
+    double p[kMaxPolyDegree + 1], e[kMaxPolyDegree + 1];
+    std::copy(b, b + n + 1, p), std::copy(error, error + n + 1, e);
+    left.n = right.n = n;
+    for (int level = 0; level <= n; ++level) {
+      left.b[level] = p[0], left.error[level] = e[0];
+      right.b[n - level] = p[n - level], right.error[n - level] = e[n - level];
+      for (int k = 0; k < n - level; ++k) {
+        p[k] = 0.5 * (p[k] + p[k + 1]);
+        e[k] = 0.5 * (e[k] + e[k + 1]) + 0x1p-53 * std::abs(p[k]);
+      }
+    }
+  }
+
+  // 0 when all are of one sign beyond their rounding (p keeps that sign: no crossing), 1 when
+  // they change sign exactly once, all beyond their rounding (Descartes' rule of signs for the
+  // Bernstein basis: exactly one root inside), −1 when they do not tell.
+  int crossings() const {
+    int changes = 0, previous = 0;
+    for (int k = 0; k <= n; ++k) {
+      const int s = b[k] > error[k] ? 1 : b[k] < -error[k] ? -1 : 0;
+      if (s == 0) return -1;
+      changes += previous != 0 && s != previous;
+      previous = s;
+    }
+    return changes <= 1 ? changes : -1;
+  }
+};
+
+// The first crossing of p in (lo, hi], given its control points there: halves whose points do
+// not tell are split again, left first, down to `depth` levels; below that, the derivatives.
+std::optional<double> firstCrossing(const Polynomial& p, const ControlPoints& control, double lo,
+                                    double hi, int depth) {
+  switch (control.crossings()) {
+    case 0:
+      return std::nullopt;
+    case 1: {
+      const double fa = p(lo), fb = p(hi);
+      if (sign(fa) != 0 && fb != 0 && sign(fa) != sign(fb))
+        return refine(p, derivative(p), lo, hi, sign(fa));
+      break;
+    }
+    default:
+      if (depth > 0) {
+        ControlPoints left, right;
+        control.split(left, right);
+        const double mid = 0.5 * (lo + hi);
+        if (mid > lo && mid < hi) {
+          if (const auto r = firstCrossing(p, left, lo, mid, depth - 1)) return r;
+          return firstCrossing(p, right, mid, hi, depth - 1);
+        }
+      }
+      break;
+  }
+  double root;
+  if (crossings(p, lo, hi, &root, true) == 0) return std::nullopt;
+  return root;
 }
 
 }  // namespace
 
 std::optional<double> firstCrossing(const Polynomial& p, double lo, double hi) {
-  // The control points decide most pieces at once, from a piece's start (the metaball
-  // intersector's): none, or one crossing to narrow down. The rest are isolated through the
-  // derivatives.
-  if (lo == 0 && hi > 0 && p.degree >= 1) {
-    switch (controlPoints(p, hi)) {
-      case Control::kNone:
-        return std::nullopt;
-      case Control::kOne: {
-        const double fa = p(0), fb = p(hi);
-        if (sign(fa) != 0 && fb != 0 && sign(fa) != sign(fb))
-          return refine(p, derivative(p), 0, hi, sign(fa));
-        break;
-      }
-      case Control::kUnknown:
-        break;
-    }
-  }
+  // Control points decide most pieces (the metaball intersector's, which start at 0) at once,
+  // or after a few splits: no crossing, or one to narrow down. The rest are isolated through
+  // the derivatives.
+  Polynomial q = p;
+  while (q.degree > 0 && q.c[q.degree] == 0) --q.degree;
+  if (lo == 0 && hi > 0 && q.degree >= 1) return firstCrossing(q, ControlPoints(q, hi), 0, hi, 4);
   double root;
   if (crossings(p, lo, hi, &root, true) == 0) return std::nullopt;
   return root;
