@@ -4,6 +4,7 @@
 #include "kousen/accel/bvh8.h"
 
 #include <cmath>
+#include <new>
 
 #ifdef __SSE__
 #include <immintrin.h>
@@ -334,7 +335,7 @@ template <bool kNearestFirst, class LeafAddress>
 struct SphereRay {
   V4 o[3], d[3], a, originMax;
 
-  explicit SphereRay(const Ray& r) {
+  SphereRay(const Ray& r, const V4&) {
     for (int k = 0; k < 3; ++k) o[k] = splat4(r.o[k]), d[k] = splat4(r.d[k]);
     a = splat4(dot(r.d, r.d));
     originMax = splat4(maxComponent(abs(r.o)));
@@ -433,6 +434,24 @@ template <class Leaf>
   }
 }
 
+// A ray's setup for one kind of leaf (ShearedRay, SphereRay), made when the walk first reaches
+// such a leaf: in a scene's tree many rays meet no triangle, or no sphere, at all.
+template <class Setup>
+class OnFirstUse {
+ public:
+  OnFirstUse(const Ray& ray, const V4& inv) : ray_(ray), inv_(inv) {}
+  const Setup& get() {
+    if (!made_) new (&storage_) Setup(ray_, inv_), made_ = true;
+    return *std::launder(reinterpret_cast<const Setup*>(&storage_));
+  }
+
+ private:
+  const Ray& ray_;
+  const V4& inv_;
+  alignas(Setup) unsigned char storage_[sizeof(Setup)];
+  bool made_ = false;
+};
+
 uint32_t first(uint32_t code) { return code >> 6; }
 Bvh8::Kind kind(uint32_t code) { return Bvh8::Kind((code >> 4) & 3); }
 uint32_t count(uint32_t code) { return code & 15; }
@@ -503,8 +522,8 @@ std::optional<Bvh8::ItemHit> Bvh8::intersectItems(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return std::nullopt;
   const V4 inv = reciprocals(ray.d);
   const BoxRay box(ray, inv);
-  const ShearedRay sheared(ray, inv);
-  const SphereRay sphereRay(ray);
+  OnFirstUse<ShearedRay> sheared(ray, inv);
+  OnFirstUse<SphereRay> sphereRay(ray, inv);
   const Packet* packets = packets_.data();
   const SpherePacket* spheres = spheres_.data();
   const ShapeEntry* shapes = shapes_.data();
@@ -514,14 +533,14 @@ std::optional<Bvh8::ItemHit> Bvh8::intersectItems(const Ray& ray) const {
   const auto leaf = [&](uint32_t code, float& t) {
     switch (kind(code)) {
       case Kind::kTriangle:
-        if (triangle.test(packets + first(code), count(code), sheared, t))
+        if (triangle.test(packets + first(code), count(code), sheared.get(), t))
           best.kind = Kind::kTriangle;
         break;
       case Kind::kSphere:
         for (uint32_t k = 0; k < count(code); ++k) {
           const SpherePacket& p = spheres[first(code) + k];
           V4 lanes;
-          for (int mask = intersectSpheres(p, sphereRay, t, lanes); mask; mask &= mask - 1) {
+          for (int mask = intersectSpheres(p, sphereRay.get(), t, lanes); mask; mask &= mask - 1) {
             const int i = __builtin_ctz(mask);
             if (lanes[i] < t) t = lanes[i], best = {{t}, Kind::kSphere, p.index[i]};
           }
@@ -559,21 +578,21 @@ bool Bvh8::occludedItems(const Ray& ray) const {
   if (nodes_.empty() || !isFinite(ray.o) || !isFinite(ray.d)) return false;
   const V4 inv = reciprocals(ray.d);
   const BoxRay box(ray, inv);
-  const ShearedRay sheared(ray, inv);
-  const SphereRay sphereRay(ray);
+  OnFirstUse<ShearedRay> sheared(ray, inv);
+  OnFirstUse<SphereRay> sphereRay(ray, inv);
   return anyWalk(nodes_.data(), box, ray.tMax, [&](uint32_t code) {
     switch (kind(code)) {
       case Kind::kTriangle: {
         const Packet* p = packets_.data() + first(code);
         for (uint32_t k = 0; k < count(code); ++k)
-          if (intersectPacket(p[k], sheared, ray.tMax).valid) return true;
+          if (intersectPacket(p[k], sheared.get(), ray.tMax).valid) return true;
         return false;
       }
       case Kind::kSphere: {
         const SpherePacket* p = spheres_.data() + first(code);
         V4 t;
         for (uint32_t k = 0; k < count(code); ++k)
-          if (intersectSpheres(p[k], sphereRay, ray.tMax, t)) return true;
+          if (intersectSpheres(p[k], sphereRay.get(), ray.tMax, t)) return true;
         return false;
       }
       default: {
