@@ -12,7 +12,13 @@ ScreenWindow ScreenWindow::fromFov(float fovDegrees, float aspect) {
 
 Camera::Camera(const Vec3& eye, const Vec3& view, const Vec3& up, const ScreenWindow& screen,
                int width, int height, const Lens& lens)
-    : eye_(eye), screen_(screen), width_(width), height_(height), lens_(lens) {
+    : eye_(eye),
+      screen_(screen),
+      width_(width),
+      height_(height),
+      lens_(lens),
+      xScale_((screen.right - screen.left) / float(width)),
+      yScale_((screen.top - screen.bottom) / float(height)) {
   z_ = -normalize(view);          // z' = −V/|V|
   x_ = normalize(cross(up, z_));  // x' = U×z'/|U×z'|
   y_ = cross(z_, x_);             // y' = z'×x'
@@ -20,8 +26,8 @@ Camera::Camera(const Vec3& eye, const Vec3& view, const Vec3& up, const ScreenWi
 
 Vec3 Camera::direction(float xi, float yi) const {
   const ScreenWindow& s = screen_;
-  const float xs = (s.right - s.left) / float(width_) * xi + s.left;
-  const float ys = (s.top - s.bottom) / float(height_) * yi + s.bottom;
+  const float xs = xScale_ * xi + s.left;
+  const float ys = yScale_ * yi + s.bottom;
   // Do = (xs, ys, −h), rotated: D = R·Do = xs·x' + ys·y' − h·z'.
   return x_ * xs + y_ * ys - z_ * s.distance;
 }

@@ -47,6 +47,7 @@ class Camera {
   ScreenWindow screen_;
   int width_, height_;
   Lens lens_;
+  float xScale_, yScale_;  // the screen window's extent over the image's: (right − left)/w
 };
 
 }  // namespace kousen

@@ -44,10 +44,10 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
             // The position in the pixel, the lens (if any), then the integrator. Sobol points are
             // stratified in every 2^a × 2^b grid: an edge parallel to the image axes (the
             // Cornell box's) is resolved far better than by jitter in a √spp × √spp grid.
+            // One sample a pixel goes through its centre: it draws no position.
             Sampler sampler(mix64(pixelSeed), film.samples[i]);
-            const Vec2 position = sampler.get2D();
             const PixelFilter::Sample f =
-                job.filter.sample(job.spp == 1 ? Vec2{0.5f, 0.5f} : position);
+                job.filter.sample(job.spp == 1 ? Vec2{0.5f, 0.5f} : sampler.get2D());
             const Vec2 offset{f.offset.x + 0.5f, f.offset.y + 0.5f};
             const Vec2 lens = camera.hasLens() ? sampler.get2D() : Vec2{0.5f, 0.5f};
             Ray ray = camera.pixelRay(x, y, offset, lens);
