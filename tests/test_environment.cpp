@@ -7,6 +7,8 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "kousen/image/image_io.h"
@@ -90,6 +92,45 @@ TEST(EnvironmentMap, SamplingDensityIsNormalizedAndConsistent) {
     EXPECT_EQ(es.radiance, env.radiance(es.wi));
   }
   EXPECT_EQ(env.radiance({0, 1, 0}), Rgb(0.2f));  // scaled by 2
+}
+
+// A direction's texel, found by its row's and column's boundaries, is the one atan2 and acos
+// (in double) put it in, but within a hair of a boundary: every texel of the map has its own
+// radiance here, and a million random directions (some exactly at the poles and along the
+// image's seam) look theirs up.
+TEST(EnvironmentMap, DirectionsFindTheTexelAtan2AndAcosGive) {
+  for (const auto& [w, h] :
+       {std::pair{16, 8}, std::pair{512, 256}, std::pair{3, 1}, std::pair{1, 1}}) {
+    Image img(w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) img.at(x, y) = Rgb{float(x), float(y), 1};
+    const EnvironmentMap env(img, 1);
+    const double pi = std::numbers::pi;
+    std::mt19937 rng(w * 31 + h);
+    std::normal_distribution<float> g;
+    int checked = 0;
+    for (int i = 0; i < 1000000 / (w > 100 ? 1 : 10); ++i) {
+      Vec3 d{g(rng), g(rng), g(rng)};
+      if (i % 100 == 0) d = {0, i % 200 ? 1.0f : -1.0f, 0};  // the poles
+      if (i % 100 == 1) d.x = 0;                             // the seam and the centre column
+      const double len = std::sqrt(double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z);
+      const double theta = std::acos(std::clamp(d.y / len, -1.0, 1.0));
+      const double phi = std::atan2(double(d.x), -double(d.z));
+      const double fy = theta / pi * h, fx = (phi + pi) / (2 * pi) * w;
+      const Rgb c = env.radiance(d);
+      // Within 1e-5 of a row's or a column's boundary either side will do; at a pole any column.
+      const bool nearRow = std::abs(fy - std::round(fy)) < 1e-5 * h;
+      const bool nearColumn = std::abs(fx - std::round(fx)) < 1e-5 * w || std::sin(theta) < 1e-6;
+      if (!nearRow) {
+        ASSERT_EQ(c.y, float(std::min(h - 1, int(fy)))) << d.x << " " << d.y << " " << d.z;
+      }
+      if (!nearColumn) {
+        ASSERT_EQ(c.x, float(std::min(w - 1, int(fx)) % w)) << d.x << " " << d.y << " " << d.z;
+      }
+      ++checked;
+    }
+    EXPECT_GT(checked, 50000);
+  }
 }
 
 // Texels are drawn in proportion to luminance × sin θ at their centre: a χ² test of the texels

@@ -12,6 +12,14 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
+// A pseudo-angle of the 2D vector (x, y): a function of its angle in [0, 2π) that rises from 0
+// to 4 (a quarter turn each), with one division where atan2 takes a series. NaN for (0, 0).
+template <class T>
+T diamondAngle(T x, T y) {
+  if (y >= 0) return x >= 0 ? y / (x + y) : 1 - x / (y - x);
+  return x < 0 ? 2 - y / (-x - y) : 3 + x / (x - y);
+}
+
 // u rescaled into [0, 1) within the interval [lo, hi) it fell in, for reuse.
 float remainder(float u, float lo, float hi) {
   return hi > lo ? std::min((u - lo) / (hi - lo), 0.99999994f) : 0.5f;
@@ -58,15 +66,25 @@ EnvironmentMap::EnvironmentMap(Image image, float scale)
   }
   rowCdf.back() = 1;
   rows_ = GuidedCdf(std::move(rowCdf));
+  // Row y's directions have (1 − cos θ)/2 in [(1 − cos πy/h)/2, (1 − cos π(y + 1)/h)/2); column
+  // x's have the pseudo-angle of φ + π in [that of 2πx/w, that of 2π(x + 1)/w), in quarter turns.
+  std::vector<float> rowEnds(h), columnEnds(w);
+  for (int y = 0; y < h; ++y) rowEnds[y] = float((1 - std::cos(kPi * double(y + 1) / h)) / 2);
+  for (int x = 0; x < w; ++x) {
+    const double a = 2 * double(kPi) * double(x + 1) / w;
+    columnEnds[x] = float(diamondAngle(std::cos(a), std::sin(a)) / 4);
+  }
+  rowEnds.back() = columnEnds.back() = 1;
+  rowOf_ = GuidedCdf(std::move(rowEnds));
+  columnOf_ = GuidedCdf(std::move(columnEnds));
 }
 
 void EnvironmentMap::texel(const Vec3& d, int* x, int* y) const {
-  const Vec3 n = normalize(d);
-  const float theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
-  const float phi = std::atan2(n.x, -n.z);  // 0 looking along −z, the image's centre
-  const float u = (phi + kPi) / (2 * kPi), v = theta / kPi;
-  *x = std::clamp(int(u * float(width_)), 0, width_ - 1);
-  *y = std::clamp(int(v * float(height_)), 0, height_ - 1);
+  const float ny = d.y / length(d);
+  *y = int(rowOf_.find(std::clamp((1 - ny) * 0.5f, 0.0f, 1.0f)));
+  // φ = atan2(x, −z) is 0 looking along −z, the image's centre; φ + π is the angle of (z, −x).
+  const float turn = diamondAngle(d.z, -d.x) * 0.25f;
+  *x = int(columnOf_.find(turn >= 0 ? turn : 0.5f));  // NaN at the poles: any column will do
 }
 
 EnvironmentMap::Sample EnvironmentMap::sample(const Vec2& uv) const {

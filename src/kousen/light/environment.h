@@ -48,6 +48,10 @@ class EnvironmentMap {
   int width_, height_;
   GuidedCdf rows_;  // marginal over rows
   std::vector<Texel> texels_;
+  // Which row and column a direction is in, without acos and atan2: rows by (1 − y)/2 (uniform
+  // over the sphere), columns by a pseudo-angle of the direction about +y (monotonic in the
+  // azimuth), each searched for among the rows' and columns' boundaries.
+  GuidedCdf rowOf_, columnOf_;
 };
 
 // How an environment image covers the sphere: Kousen's equirectangular layout above, or
