@@ -59,6 +59,22 @@ TEST(Sobol, FirstDimensionIsTheIndexReversed) {
   }
 }
 
+// Peeking draws nothing: peek2D(n) is what get2D returns after n more pairs, and the draws
+// that follow are those of a sampler never peeked at.
+TEST(Sampler, PeekingAheadDrawsNothing) {
+  Sampler a(99, 7), b(99, 7);
+  (void)a.get1D(), (void)b.get1D();  // a spare is left over in both
+  EXPECT_TRUE(a.hasSpare());
+  const Vec2 next = a.peek2D(), later = a.peek2D(2);
+  EXPECT_EQ(a.get1D(), b.get1D());  // the spare, unaffected
+  EXPECT_FALSE(a.hasSpare());
+  EXPECT_EQ(a.get2D(), next);
+  (void)a.get2D();
+  EXPECT_EQ(a.get2D(), later);
+  (void)b.get2D(), (void)b.get2D();
+  EXPECT_EQ(b.get2D(), later);
+}
+
 TEST(Sampler, EveryPairIsAnOwenScrambledNetOverPowerOfTwoPrefixes) {
   for (uint64_t seed : {1ull, 99ull, 123456789ull})
     for (int pair = 0; pair < 6; ++pair) {

@@ -106,6 +106,18 @@ EnvironmentMap::Sample EnvironmentMap::sample(const Vec2& uv) const {
   return {wi, row[x].radiance, sinTheta > 0 ? row[x].density / sinTheta : 0};
 }
 
+void EnvironmentMap::prefetch(const Vec2& u) const {
+  const uint32_t y = rows_.find(u.x);
+  const uint32_t k = std::min(uint32_t(std::max(u.y, 0.0f) * float(width_)), uint32_t(width_ - 1));
+  __builtin_prefetch(&texels_[size_t(y) * width_ + k]);
+}
+
+void EnvironmentMap::prefetchStart(const Vec2& u) const {
+  const uint32_t y = rows_.find(u.x);
+  const uint32_t k = std::min(uint32_t(std::max(u.y, 0.0f) * float(width_)), uint32_t(width_ - 1));
+  __builtin_prefetch(&texels_[size_t(y) * width_ + texels_[size_t(y) * width_ + k].guide]);
+}
+
 EnvironmentMap::Lookup EnvironmentMap::lookup(const Vec3& direction) const {
   int x, y;
   texel(direction, &x, &y);

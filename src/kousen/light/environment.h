@@ -31,6 +31,11 @@ class EnvironmentMap {
     float pdf;  // solid angle
   };
   Sample sample(const Vec2& u) const;
+  // Asks for the memory sample(u) will read (on a large map, cache misses that would otherwise
+  // stall the path tracer's light sample), in two steps some time apart: first its row's guide
+  // and CDF around u, then, reading that guide, the texel where the search starts.
+  void prefetch(const Vec2& u) const;
+  void prefetchStart(const Vec2& u) const;
 
  private:
   // The texel a direction falls in.

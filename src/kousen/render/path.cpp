@@ -80,8 +80,18 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
   bool delta = true;  // the camera ray, and rays after a mirror or dielectric: no MIS
   float bsdfPdf = 0;  // solid-angle pdf of the last diffuse bounce (for MIS)
   Vec3 from = ray.o;  // where the current ray left
+  // Whether the light sample of a vertex draws a choice first (in directLight), for knowing
+  // which pair its environment sample will take.
+  const bool lightChoice =
+      (environmentChoice() > 0 && environmentChoice() < 1) || emitters_.usesChoice();
   for (int depth = 0;; ++depth) {
+    // The environment sample of the vertex this ray finds reads a texel that is a cache miss
+    // on a large map: asked for now, it arrives while the ray is traced.
+    const bool prefetch = scene_.environment && environmentChoice() > 0;
+    const Vec2 uLight = prefetch ? sampler.peek2D(lightChoice && !sampler.hasSpare()) : Vec2{};
+    if (prefetch) scene_.environment->prefetch(uLight);
     const auto hit = scene_.aggregate->intersect(ray);
+    if (prefetch && hit) scene_.environment->prefetchStart(uLight);
     if (!hit) {
       if (!scene_.environment) {
         radiance += beta * scene_.background;

@@ -91,8 +91,12 @@ uint32_t Sampler::sobolIndex(uint32_t seed) const {
 // three seeds come from one hash of the pixel's (already mixed) seed stepped by the pair: the
 // splitmix64 stream of the pixel. The third is the high half of an odd multiple of that hash,
 // whose carries make it depend on all of its bits.
-Vec2 Sampler::get2D() {
-  const uint64_t h = mix64(seed_ + uint64_t(pair_++) * 0x9e3779b97f4a7c15ull);
+Vec2 Sampler::get2D() { return pair(pair_++); }
+
+Vec2 Sampler::peek2D(uint32_t pairs) const { return pair(pair_ + pairs); }
+
+Vec2 Sampler::pair(uint32_t index) const {
+  const uint64_t h = mix64(seed_ + uint64_t(index) * 0x9e3779b97f4a7c15ull);
   const uint32_t i = sobolIndex(uint32_t(h));
   const uint32_t seedY = uint32_t((h * 0xd6e8feb86659fd93ull) >> 32);
   return {toUnit(reverseBits(scrambleReversed(i, uint32_t(h >> 32)))),

@@ -24,6 +24,11 @@ class Sampler {
   // and the two jointly.
   float get1D();
   Vec2 get2D();
+  // What get2D() will return once `pairs` more pairs have been drawn, without drawing anything:
+  // for prefetching what a later draw will read. Whether a get1D() draws a pair of its own or
+  // takes the spare of the last one is hasSpare().
+  Vec2 peek2D(uint32_t pairs = 0) const;
+  bool hasSpare() const { return spare_ >= 0; }
 
  private:
   uint64_t seed_;
@@ -32,6 +37,7 @@ class Sampler {
   float spare_ = -1;  // the second coordinate of the last get1D's pair, or −1 once used
 
   uint32_t sobolIndex(uint32_t seed) const;
+  Vec2 pair(uint32_t index) const;
   static float toUnit(uint32_t bits) { return float(bits >> 8) * 0x1.0p-24f; }
 };
 
