@@ -15,6 +15,7 @@ add_executable(kousen_tests
   test_guided_cdf.cpp
   test_bsdf.cpp
   test_spherical_triangle.cpp
+  test_emitters.cpp
   test_filter.cpp
   test_texture.cpp
   test_environment.cpp

@@ -30,6 +30,13 @@ struct SurfaceInteraction {
   float time = 0;  // of the ray that found it: rays spawned here see the scene at that moment
 };
 
+// A sphere's centre and radius: light sampling draws directions from the cone a sphere
+// subtends instead of points of its area.
+struct Spherical {
+  Vec3 center;
+  float radius;
+};
+
 // A point on a surface drawn uniformly by area (for light sampling): its unit geometric normal,
 // and the area it was drawn from.
 struct AreaSample {
@@ -60,6 +67,8 @@ class Shape {
   virtual std::optional<std::array<Vec3, 3>> triangle(uint32_t /*part*/) const {
     return std::nullopt;
   }
+  // The centre and radius of part `part` when it is a sphere.
+  virtual std::optional<Spherical> spherical(uint32_t /*part*/) const { return std::nullopt; }
 };
 
 }  // namespace kousen

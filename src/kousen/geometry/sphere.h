@@ -18,6 +18,9 @@ class Sphere final : public Shape {
   // A moving sphere is not sampled as a light (it still glows where rays hit it).
   uint32_t sampledParts() const override { return moves() ? 0 : 1; }
   AreaSample sampleArea(uint32_t part, const Vec2& u) const override;
+  std::optional<Spherical> spherical(uint32_t) const override {
+    return moves() ? std::nullopt : std::optional<Spherical>(Spherical{center_, radius_});
+  }
 
   const Vec3& center() const { return center_; }
   bool moves() const { return motion_ != Vec3{0.0f}; }

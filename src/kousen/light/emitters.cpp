@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "kousen/geometry/triangle.h"
 #include "kousen/light/spherical_triangle.h"
+#include "kousen/math/cos_sin.h"
+#include "kousen/math/frame.h"
 
 namespace kousen {
 
@@ -19,7 +22,8 @@ Emitters::Emitters(const Aggregate& aggregate) {
       const float area = p->shape->sampleArea(k, {0.5f, 0.5f}).area;
       if (!(area > 0) || !std::isfinite(area)) continue;  // a degenerate triangle emits nothing
       index_[p][k] = uint32_t(emitters_.size());
-      Emitter& em = emitters_.emplace_back(Emitter{p, k, m, area, p->shape->triangle(k), {}});
+      Emitter& em = emitters_.emplace_back(
+          Emitter{p, k, m, area, p->shape->triangle(k), {}, p->shape->spherical(k)});
       if (const auto& v = em.triangle)
         em.normal = normalize(cross((*v)[1] - (*v)[0], (*v)[2] - (*v)[0]));
       total += double(luminance(m->emission)) * area;
@@ -57,6 +61,15 @@ double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
   return omega;
 }
 
+std::optional<Emitters::Cone> Emitters::cone(const Spherical& s, const Vec3& from) {
+  const Vec3 toCenter = s.center - from;
+  const float d2 = dot(toCenter, toCenter), r2 = s.radius * s.radius;
+  if (!(d2 > r2 * (1 + 1e-4f))) return std::nullopt;  // inside, or on the surface
+  const float d = std::sqrt(d2), sin2 = r2 / d2;
+  // 1 − cos θmax as sin²/(1 + cos): exact also where the sphere is a speck (cos θmax near 1).
+  return Cone{toCenter / d, d, sin2 / (1 + std::sqrt(1 - sin2))};
+}
+
 std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, const Vec2& u,
                                                  float uChoice) const {
   if (emitters_.empty()) return std::nullopt;
@@ -66,6 +79,24 @@ std::optional<Emitters::Sample> Emitters::sample(const Vec3& from, const Vec2& u
   Vec2 uArea = u;
   if (reuse) uArea.x = std::clamp((x - cdf_.lower(e)) / choice(e), 0.0f, 0.99999994f);
   const Emitter& em = emitters_[e];
+  if (const auto c = em.sphere ? cone(*em.sphere, from) : std::nullopt) {
+    // cos θ uniform in [cos θmax, 1]: every direction of the cone alike (pdf 1/solid angle).
+    const float oneMinusCos = uArea.x * c->oneMinusCos;
+    const float cosTheta = 1 - oneMinusCos;
+    const float sinTheta = std::sqrt(std::max(0.0f, oneMinusCos * (2 - oneMinusCos)));
+    const Vec2 phi = cosSinTurn(uArea.y);
+    const Vec3 wi =
+        normalize(Frame::fromZ(c->axis).fromLocal({sinTheta * phi.x, sinTheta * phi.y, cosTheta}));
+    // The near intersection with the sphere, where the direction enters it.
+    const float r = em.sphere->radius, along = c->distance * dot(wi, c->axis);
+    const float across2 = std::max(0.0f, r * r - (c->distance * c->distance - along * along));
+    const float t = along - std::sqrt(across2);
+    const Vec3 p = from + wi * t;
+    const Rgb radiance = em.material->emitted((p - em.sphere->center) / r, -wi);
+    if (!(t > 0) || maxComponent(radiance) <= 0) return std::nullopt;
+    return Sample{p, wi, t * t, radiance,
+                  choice(e) / (2 * std::numbers::pi_v<float> * c->oneMinusCos)};
+  }
   std::array<Vec3, 3> corners;
   if (const double omega = sampledSolidAngle(em, from, &corners); omega > 0) {
     const auto w = sampleSphericalTriangle(corners[0], corners[1], corners[2], omega, uArea);
@@ -96,8 +127,10 @@ float Emitters::pdf(const Primitive* primitive, uint32_t part, const Vec3& from,
   const auto jt = it->second.find(part);
   if (jt == it->second.end()) return 0;
   const uint32_t e = jt->second;
-  if (const double omega = sampledSolidAngle(emitters_[e], from); omega > 0)
-    return float(choice(e) / omega);
+  const Emitter& em = emitters_[e];
+  if (const auto c = em.sphere ? cone(*em.sphere, from) : std::nullopt)
+    return choice(e) / (2 * std::numbers::pi_v<float> * c->oneMinusCos);
+  if (const double omega = sampledSolidAngle(em, from); omega > 0) return float(choice(e) / omega);
   const Vec3 w = hit.p - from;
   const float dist2 = dot(w, w);
   const float cosL = std::abs(dot(hit.ng, w)) / std::sqrt(dist2);

@@ -13,8 +13,10 @@ namespace kousen {
 // The scene's emissive surfaces, for light sampling: each emissive part of each primitive (a
 // mesh's triangles one by one) is an emitter, chosen in proportion to its area × the luminance
 // of its emission. Both integrators draw from it: the path tracer for next-event estimation,
-// the Whitted integrator for soft shadows. A triangle that looks large from the receiver is
-// sampled uniformly in its solid angle, any other emitter uniformly by area.
+// the Whitted integrator for soft shadows. A sphere seen from outside is sampled uniformly in
+// the cone of directions it subtends (no sample lands on its far side, and the density is the
+// same across its disc); a triangle that looks large from the receiver uniformly in its solid
+// angle; any other emitter uniformly by area.
 class Emitters {
  public:
   explicit Emitters(const Aggregate& aggregate);
@@ -49,7 +51,15 @@ class Emitters {
     float area;
     std::optional<std::array<Vec3, 3>> triangle;
     Vec3 normal;  // a triangle's unit normal: the distance test costs one dot product
+    std::optional<Spherical> sphere;
   };
+  // The cone a sphere emitter subtends from `from`, when `from` is outside it: its axis (unit,
+  // towards the centre), its distance to the centre, and 1 − cos of its half-angle.
+  struct Cone {
+    Vec3 axis;
+    float distance, oneMinusCos;
+  };
+  static std::optional<Cone> cone(const Spherical& s, const Vec3& from);
   // The solid angle of a triangle emitter from `from` when it is to be sampled by solid angle;
   // 0 when by area.
   static double sampledSolidAngle(const Emitter& em, const Vec3& from,
