@@ -8,7 +8,8 @@
 # a process of its own. Writes a markdown table to stdout and the plot of
 # Mrays/s against triangle count to PLOT (default docs/images/mrays-vs-triangles.svg).
 # ROBUST=1 compares with Embree's watertight mode (RTC_SCENE_FLAG_ROBUST), which promises what
-# Kousen always gives, instead of its default one.
+# Kousen always gives, instead of its default one. ISA=avx2 runs Embree's AVX2 kernels (faster
+# on this machine than its AVX-512 default; rtcNewDevice("isa=avx2")).
 #   MESHES="a.obj b.ply" COUNT=1000000 REPS=5 [ROBUST=1] ./bench/embree_compare.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +18,7 @@ reps=${REPS:-5}
 build_reps=${BUILD_REPS:-5}
 robust=()
 [[ ${ROBUST:-0} == 1 ]] && robust=(--robust)
+[[ -n ${ISA:-} ]] && robust+=(--isa "$ISA")
 ./scripts/setup.sh --bench >&2
 ./scripts/build.sh >&2
 [[ -x build/bench/embree_trace ]] || { echo "Embree was not found at configure time" >&2; exit 1; }

@@ -5,7 +5,8 @@
 // reference only; nothing in Kousen's renderer uses it. With EMBREE_VERBOSE set, Embree prints
 // its configuration and its BVH's statistics (SAH cost, node and leaf counts) to stdout.
 // --kousen traces the batch with Kousen too, alternating with Embree (below), and prints a
-// second line for it; --robust builds Embree's scene in its watertight mode.
+// second line for it; --robust builds Embree's scene in its watertight mode; --isa NAME picks
+// Embree's kernels (isa=avx2 is faster here than its AVX-512 default).
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -68,14 +69,16 @@ nlohmann::json summary(std::vector<double> buildTimes, std::vector<double> times
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr,
-                 "usage: embree_trace MESH RAYS [-o HITS] [--threads N] [--reps R] "
-                 "[--build-reps B] [--occluded] [--robust] [--kousen [--kousen-hits HITS]]\n");
+    std::fprintf(
+        stderr,
+        "usage: embree_trace MESH RAYS [-o HITS] [--threads N] [--reps R] "
+        "[--build-reps B] [--occluded] [--robust] [--isa NAME] [--kousen [--kousen-hits HITS]]\n");
     return 2;
   }
   std::string hitsPath, kousenHitsPath;
   int threads = 0, reps = 1, buildReps = 1;
   bool occluded = false, robust = false, withKousen = false;
+  std::string isa;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-o" && i + 1 < argc)
@@ -92,6 +95,8 @@ int main(int argc, char** argv) {
       occluded = true;
     else if (a == "--robust")  // Embree's watertight mode, for what Kousen's guarantees cost
       robust = true;
+    else if (a == "--isa" && i + 1 < argc)
+      isa = argv[++i];
     else if (a == "--kousen")
       withKousen = true;
     else
@@ -103,8 +108,9 @@ int main(int argc, char** argv) {
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   threads = arena.max_concurrency();
 
-  const std::string config =
-      "threads=" + std::to_string(threads) + (getenv("EMBREE_VERBOSE") ? ",verbose=2" : "");
+  const std::string config = "threads=" + std::to_string(threads) +
+                             (isa.empty() ? "" : ",isa=" + isa) +
+                             (getenv("EMBREE_VERBOSE") ? ",verbose=2" : "");
   RTCDevice device = rtcNewDevice(config.c_str());
   rtcSetDeviceMemoryMonitorFunction(device, trackMemory, nullptr);
   RTCScene scene = nullptr;
