@@ -20,6 +20,7 @@ add_library(kousen_core
   kousen/light/spherical_triangle.cpp
   kousen/material/bsdf.cpp
   kousen/material/texture.cpp
+  kousen/material/microfacet.cpp
   kousen/light/emitters.cpp
   kousen/light/environment.cpp
   kousen/scene/scene.cpp

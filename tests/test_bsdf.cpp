@@ -1,7 +1,7 @@
 // The path tracer's BSDFs: each one's sampling against its own density by a χ² test over the
 // whole sphere (as pbrt and Mitsuba test theirs), the sample weight against f·|cos|/pdf, the
-// albedo (≤ 1 at every angle, = 1 where nothing is lost), reciprocity, and the GGX
-// distribution's normalizations.
+// albedo (≤ 1 at every angle, = 1 where nothing is lost), reciprocity, the GGX and Beckmann
+// distributions' normalizations, and Beckmann's tighter highlight.
 
 #include <gtest/gtest.h>
 
@@ -54,6 +54,10 @@ Material plastic(float coatRoughness, float albedo = 0.8f) {
   m.coat = {1.5f, coatRoughness};
   return m;
 }
+Material beckmann(Material m) {
+  m.distribution = Distribution::kBeckmann;
+  return m;
+}
 Material mixture() {
   Material m = diffuse(0.3f);
   m.reflect = Rgb{0.2f}, m.transmit = Rgb{0.4f}, m.ior = 1.5f, m.roughness = 0.3f;
@@ -79,7 +83,13 @@ std::vector<Case> roughCases() {
           {"plastic a=0.1", plastic(0.1f)},
           {"plastic a=0.5", plastic(0.5f)},
           {"mixture", mixture()},
-          {"mixture from inside", mixture(), false}};
+          {"mixture from inside", mixture(), false},
+          {"Beckmann gold a=0.05", beckmann(conductor(0.05f))},
+          {"Beckmann gold a=0.3", beckmann(conductor(0.3f))},
+          {"Beckmann gold a=0.9", beckmann(conductor(0.9f))},
+          {"Beckmann glass a=0.2", beckmann(glass(0.2f))},
+          {"Beckmann glass a=0.5 from inside", beckmann(glass(0.5f)), false},
+          {"Beckmann plastic a=0.3", beckmann(plastic(0.3f))}};
 }
 
 // χ² of sampled directions against the density `pdf`: bins uniform in θ ∈ [0, π] and
@@ -166,7 +176,7 @@ TEST(Bsdf, ChiSquareCatchesAWrongDensity) {
   EXPECT_LT(chiSquarePValue(
                 sample, [&](const Vec3& wi) { return rougher.pdf(wi); }, 400000),
             1e-6);
-  const Ggx ggx(0.3f);
+  const Microfacet ggx(Distribution::kGgx, 0.3f);
   auto withoutMasking = [&](const Vec3& wi) {
     const Vec3 h = normalize(wo + wi);
     return wi.z > 0 ? std::max(0.0f, dot(wo, h)) * ggx.d(h) / wo.z / (4 * dot(wo, h)) : 0.0f;
@@ -220,7 +230,10 @@ TEST(Bsdf, AlbedoIsAtMostOneAtEveryAngle) {
                              {"rough glass a=1", glass(1.0f)},
                              {"white plastic a=0.3", plastic(0.3f, 1)},
                              {"white smooth plastic", plastic(0, 1)},
-                             {"mixture", mixture()}};
+                             {"mixture", mixture()},
+                             {"white Beckmann mirror a=0.2", beckmann(whiteMirror(0.2f))},
+                             {"white Beckmann mirror a=1", beckmann(whiteMirror(1.0f))},
+                             {"Beckmann glass a=0.3 from inside", beckmann(glass(0.3f)), false}};
   for (const Case& c : cases)
     for (float cosO : {1.0f, 0.7f, 0.3f, 0.1f, 0.02f}) {
       const auto [mean, error] = albedo(c.m, cosO, c.entering);
@@ -245,7 +258,8 @@ TEST(Bsdf, LosslessLobesHaveAlbedoOne) {
 TEST(Bsdf, ReflectionIsReciprocal) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(0.05f, 1);
-  for (const Material& m : {conductor(0.3f), plastic(0.2f), glass(0.4f), mixture()})
+  for (const Material& m : {conductor(0.3f), plastic(0.2f), glass(0.4f), mixture(),
+                            beckmann(conductor(0.3f)), beckmann(mixture())})
     for (int i = 0; i < 200; ++i) {
       const Vec3 a = normalize(Vec3{u(rng) - 0.5f, u(rng) - 0.5f, u(rng)});
       const Vec3 b = normalize(Vec3{u(rng) - 0.5f, u(rng) - 0.5f, u(rng)});
@@ -274,24 +288,53 @@ TEST(Bsdf, RoughTransmissionObeysSnellOnAverage) {
   EXPECT_NEAR(sines[sines.size() / 2], 0.8f / 1.5f, 2e-3f);
 }
 
-TEST(Ggx, DistributionsAreNormalized) {
+TEST(Microfacet, DistributionsAreNormalized) {
   // ∫ D(h) cos θh dω = 1 (projected microfacet area is the macro-surface), and the visible
-  // normals from any direction have total probability 1.
-  for (float alpha : {0.05f, 0.3f, 1.0f}) {
-    const Ggx ggx(alpha);
-    constexpr int kT = 2000, kP = 64;
-    double projected = 0, visible[3] = {0, 0, 0};
-    const Vec3 views[3] = {outgoing(1), outgoing(0.5f), outgoing(0.05f)};
-    for (int a = 0; a < kT; ++a)
-      for (int b = 0; b < kP; ++b) {
-        const double theta = (a + 0.5) * (kPi / 2) / kT, phi = (b + 0.5) * 2 * kPi / kP;
-        const double dw = std::sin(theta) * (kPi / 2 / kT) * (2 * kPi / kP);
-        const Vec3 h = fromAngles(theta, phi);
-        projected += ggx.d(h) * h.z * dw;
-        for (int v = 0; v < 3; ++v) visible[v] += ggx.visibleD(views[v], h) * dw;
+  // normals from any direction have total probability 1: the masking term G1 is D's own.
+  for (const Distribution kind : {Distribution::kGgx, Distribution::kBeckmann})
+    for (float alpha : {0.05f, 0.3f, 1.0f}) {
+      const Microfacet ggx(kind, alpha);
+      constexpr int kT = 2000, kP = 64;
+      double projected = 0, visible[3] = {0, 0, 0};
+      const Vec3 views[3] = {outgoing(1), outgoing(0.5f), outgoing(0.05f)};
+      for (int a = 0; a < kT; ++a)
+        for (int b = 0; b < kP; ++b) {
+          const double theta = (a + 0.5) * (kPi / 2) / kT, phi = (b + 0.5) * 2 * kPi / kP;
+          const double dw = std::sin(theta) * (kPi / 2 / kT) * (2 * kPi / kP);
+          const Vec3 h = fromAngles(theta, phi);
+          projected += ggx.d(h) * h.z * dw;
+          for (int v = 0; v < 3; ++v) visible[v] += ggx.visibleD(views[v], h) * dw;
+        }
+      EXPECT_NEAR(projected, 1, 2e-3) << "alpha " << alpha;
+      for (double v : visible) EXPECT_NEAR(v, 1, 2e-3) << "alpha " << alpha;
+    }
+}
+
+// At the same α, a Beckmann mirror puts more of its reflection near the mirror direction than
+// GGX, whose tails spread it: from straight above, the albedo within 3α of the mirror direction
+// (half-vectors within 1.5α: 1 − e^(−2.25) ≈ 0.89 of Beckmann's normals, 2.25/3.25 ≈ 0.69 of
+// GGX's, for small α), while both peak alike at the normal (D = 1/(πα²)).
+TEST(Microfacet, BeckmannHighlightIsTighterThanGgx) {
+  for (const float alpha : {0.02f, 0.1f}) {
+    const Microfacet ggx(Distribution::kGgx, alpha), beck(Distribution::kBeckmann, alpha);
+    EXPECT_NEAR(ggx.d({0, 0, 1}), beck.d({0, 0, 1}), 1e-5f * ggx.d({0, 0, 1}));
+    double within[2] = {0, 0};
+    const int n = 200000;
+    for (int k = 0; k < 2; ++k) {
+      const Material m = k ? beckmann(whiteMirror(alpha)) : whiteMirror(alpha);
+      const Bsdf bsdf(m, {}, {0, 0, 1}, true);
+      std::mt19937 rng(11);
+      std::uniform_real_distribution<float> u(0, 1);
+      for (int i = 0; i < n; ++i) {
+        const float a = u(rng), b = u(rng), c = u(rng), d = u(rng);
+        const auto s = bsdf.sample(a, {b, c}, d);
+        if (s && std::acos(std::clamp(s->wi.z, -1.0f, 1.0f)) < 3 * alpha)
+          within[k] += maxComponent(s->weight) / n;
       }
-    EXPECT_NEAR(projected, 1, 2e-3) << "alpha " << alpha;
-    for (double v : visible) EXPECT_NEAR(v, 1, 2e-3) << "alpha " << alpha;
+    }
+    EXPECT_GT(within[1], within[0] + 0.05) << "alpha " << alpha;
+    EXPECT_NEAR(within[1], 0.89, 0.03) << "alpha " << alpha;
+    EXPECT_NEAR(within[0], 0.69, 0.03) << "alpha " << alpha;
   }
 }
 

@@ -99,15 +99,22 @@ TEST(PathTracer, TriangleLightStrategiesAgree) {
 
 // The same quad light seen in rough reflection and refraction: a rough mirror, a rough gold
 // conductor, a coated (plastic) plane and rough glass. The light's glossy image is found by
-// light sampling and by the GGX sampling alike, so the three strategies agree only if every
-// lobe's f, pdf and sample are consistent.
+// light sampling and by the microfacet sampling alike (GGX and Beckmann), so the three
+// strategies agree only if every lobe's f, pdf and sample are consistent.
 TEST(PathTracer, RoughLobesStrategiesAgree) {
   // (Rough glass is seen from below: the light refracted through it, leaving the glass.)
   const std::pair<const char*, float> cases[] = {
       {R"({"diffuse": 0, "reflect": 1, "roughness": 0.3})", 1},
       {R"({"diffuse": 0, "eta": [0.2, 0.92, 1.1], "k": [3.9, 2.45, 2.14], "roughness": 0.1})", 1},
       {R"({"diffuse": 0.5, "coat": {"ior": 1.5, "roughness": 0.2}})", 1},
-      {R"({"diffuse": 0, "transmit": 1, "ior": 1.5, "roughness": 0.4})", -1}};
+      {R"({"diffuse": 0, "transmit": 1, "ior": 1.5, "roughness": 0.4})", -1},
+      {R"({"diffuse": 0, "reflect": 1, "roughness": 0.3, "distribution": "beckmann"})", 1},
+      {R"({"diffuse": 0, "eta": [0.2, 0.92, 1.1], "k": [3.9, 2.45, 2.14], "roughness": 0.1, "distribution": "beckmann"})",
+       1},
+      {R"({"diffuse": 0.5, "coat": {"ior": 1.5, "roughness": 0.2}, "distribution": "beckmann"})",
+       1},
+      {R"({"diffuse": 0, "transmit": 1, "ior": 1.5, "roughness": 0.4, "distribution": "beckmann"})",
+       -1}};
   for (const auto& [material, eyeY] : cases) {
     const Scene scene = test::sceneFromJson(fmt::format(R"({{
       "camera": {{"eye": [0, {1}, 0.3], "look_at": [0, 0, 0], "up": [0, 0, 1], "fov": 30}},

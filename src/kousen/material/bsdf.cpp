@@ -27,8 +27,8 @@ Bsdf::Bsdf(const Material& m, const Vec2& uv, const Vec3& wo, bool entering)
       wo_(wo),
       kd_((Rgb{1.0f} - m.transparency) * m.diffuseAt(uv)),
       eta_(entering ? m.ior : 1 / m.ior),
-      ggx_(m.roughness),
-      coatGgx_(m.coat.roughness),
+      microfacet_(m.distribution, m.roughness),
+      coatMicrofacet_(m.distribution, m.coat.roughness),
       // A dielectric of index 1 bends nothing: its refraction is the straight line at any α.
       rough_(m.roughness >= kMinAlpha && std::abs(m.ior - 1) > 1e-4f),
       coatRough_(m.coat.roughness >= kMinAlpha) {
@@ -77,11 +77,13 @@ Rgb Bsdf::f(const Vec3& wi) const {
     const Vec3 h = normalize(wo + wi);
     const float cosH = dot(wo, h);
     if (!(cosH > 0)) return sum;
-    auto microfacet = [&](const Ggx& g) { return g.d(h) * g.g(wo, wi) / (4 * wo.z * wi.z); };
-    if (weight_[kReflect] > 0 && !isDelta(kReflect)) sum += reflectance(cosH) * microfacet(ggx_);
+    auto microfacet = [&](const Microfacet& g) { return g.d(h) * g.g(wo, wi) / (4 * wo.z * wi.z); };
+    if (weight_[kReflect] > 0 && !isDelta(kReflect))
+      sum += reflectance(cosH) * microfacet(microfacet_);
     if (weight_[kTransmit] > 0 && rough_)
-      sum += m_.transmit * (dielectricFresnel(cosH) * microfacet(ggx_));
-    if (weight_[kCoat] > 0 && coatRough_) sum += Rgb{m_.coatFresnel(cosH) * microfacet(coatGgx_)};
+      sum += m_.transmit * (dielectricFresnel(cosH) * microfacet(microfacet_));
+    if (weight_[kCoat] > 0 && coatRough_)
+      sum += Rgb{m_.coatFresnel(cosH) * microfacet(coatMicrofacet_)};
     return sum;
   }
   if (!(weight_[kTransmit] > 0 && rough_)) return sum;
@@ -92,8 +94,8 @@ Rgb Bsdf::f(const Vec3& wi) const {
   if (!(cosO > 0) || !(cosI < 0)) return sum;  // microfacets facing away from wo or wi
   const float denom = (cosI + cosO / eta_) * (cosI + cosO / eta_);
   const float t = 1 - dielectricFresnel(cosO);
-  return m_.transmit *
-         (t * ggx_.d(h) * ggx_.g(wo, wi) * std::abs(cosI * cosO / (wi.z * wo.z * denom)));
+  return m_.transmit * (t * microfacet_.d(h) * microfacet_.g(wo, wi) *
+                        std::abs(cosI * cosO / (wi.z * wo.z * denom)));
 }
 
 float Bsdf::pdf(const Vec3& wi) const {
@@ -106,11 +108,12 @@ float Bsdf::pdf(const Vec3& wi) const {
     const Vec3 h = normalize(wo + wi);
     const float cosH = dot(wo, h);
     if (!(cosH > 0)) return p;
-    auto reflection = [&](const Ggx& g) { return g.visibleD(wo, h) / (4 * cosH); };
-    if (weight_[kReflect] > 0 && !isDelta(kReflect)) p += choice(kReflect) * reflection(ggx_);
+    auto reflection = [&](const Microfacet& g) { return g.visibleD(wo, h) / (4 * cosH); };
+    if (weight_[kReflect] > 0 && !isDelta(kReflect))
+      p += choice(kReflect) * reflection(microfacet_);
     if (weight_[kTransmit] > 0 && rough_)
-      p += choice(kTransmit) * dielectricFresnel(cosH) * reflection(ggx_);
-    if (weight_[kCoat] > 0 && coatRough_) p += choice(kCoat) * reflection(coatGgx_);
+      p += choice(kTransmit) * dielectricFresnel(cosH) * reflection(microfacet_);
+    if (weight_[kCoat] > 0 && coatRough_) p += choice(kCoat) * reflection(coatMicrofacet_);
     return p;
   }
   if (!(weight_[kTransmit] > 0 && rough_)) return 0;
@@ -119,7 +122,8 @@ float Bsdf::pdf(const Vec3& wi) const {
   const float cosO = dot(wo, h), cosI = dot(wi, h);
   if (!(cosO > 0) || !(cosI < 0)) return 0;
   const float denom = (cosI + cosO / eta_) * (cosI + cosO / eta_);
-  return choice(kTransmit) * (1 - dielectricFresnel(cosO)) * ggx_.visibleD(wo, h) * (-cosI / denom);
+  return choice(kTransmit) * (1 - dielectricFresnel(cosO)) * microfacet_.visibleD(wo, h) *
+         (-cosI / denom);
 }
 
 std::optional<BsdfSample> Bsdf::sample(Sampler& sampler) const {
@@ -166,7 +170,7 @@ std::optional<BsdfSample> Bsdf::sample(float uLobe, const Vec2& u, float uFresne
   if (lobe == kDiffuse) {
     wi = cosineHemisphere(u);
   } else {
-    const Vec3 h = (lobe == kCoat ? coatGgx_ : ggx_).sampleVisible(wo, u);
+    const Vec3 h = (lobe == kCoat ? coatMicrofacet_ : microfacet_).sampleVisible(wo, u);
     wi = reflectAbout(wo, h);
     if (lobe == kTransmit && uFresnel >= dielectricFresnel(dot(wo, h))) {
       const auto refracted = refract(-wo, h, 1 / eta_);

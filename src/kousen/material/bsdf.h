@@ -19,11 +19,13 @@ struct BsdfSample {
 // The scattering of a Material at one point, seen from wo, for the path tracer. Directions are in
 // the local shading frame: z is the shading normal on wo's side (wo.z > 0). The lobes, summed:
 //   diffuse    (1 − τ)·k_d/π, scaled by (1 − F_c(θo))(1 − F_c(θi)) under a coat;
-//   reflect    k_r (or a conductor's Fresnel term): a mirror, or GGX with α = roughness;
+//   reflect    k_r (or a conductor's Fresnel term): a mirror, or microfacets (GGX or Beckmann,
+//              the material's distribution) with α = roughness;
 //   transmit   k_t times a dielectric by `ior` (Fresnel reflection and refraction): smooth, or
-//              GGX with α = roughness (Walter et al. 2007);
+//              microfacets with α = roughness (Walter et al. 2007);
 //   pass       τ: straight through;
-//   coat       F_c, the coat's dielectric reflection: smooth or GGX with the coat's roughness.
+//   coat       F_c, the coat's dielectric reflection: smooth or microfacets with the coat's
+//              roughness.
 // A direction is sampled by choosing a lobe in proportion to its weight at wo; the density of a
 // non-delta direction is the mixture over all non-delta lobes, so MIS sees the whole BSDF.
 // Transmission carries flux (no 1/η² radiance scaling), which cancels on the way out of a
@@ -59,7 +61,7 @@ class Bsdf {
   Vec3 wo_;
   Rgb kd_;
   float eta_;  // n_inside/n_outside of the transmit lobe as seen from wo: ior or 1/ior
-  Ggx ggx_, coatGgx_;
+  Microfacet microfacet_, coatMicrofacet_;
   bool rough_, coatRough_;
   bool lambertian_;  // the diffuse lobe alone, uncoated: the common case, kept short
   float weight_[kLobeCount];

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "kousen/material/microfacet.h"
 #include "kousen/material/texture.h"
 #include "kousen/math/vec.h"
 #include "kousen/render/optics.h"
@@ -24,6 +25,9 @@ struct Material {
   Rgb transparency{0.0f};  // τ, see-through without bending (the lecture's "extension of the ray")
   float ior = 1;           // refractive index of the inside; the outside is vacuum (1)
   float roughness = 0;     // 0: perfect mirror and clear refraction; up to 1: glossy, blurry
+  // The path tracer's microfacets for roughness (and the coat's): GGX's long tails or
+  // Beckmann's Gaussian fall-off.
+  Distribution distribution = Distribution::kGgx;
   // A metal: its mirror reflectance is the Fresnel term of the complex index η + ik instead of
   // the constant k_r.
   bool conductor = false;

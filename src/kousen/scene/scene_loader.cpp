@@ -178,8 +178,8 @@ class Loader {
 
   std::unique_ptr<Material> readMaterial(const JsonNode& n) {
     n.allowKeys({"type", "ambient", "diffuse", "specular", "shininess", "reflect", "transmit",
-                 "transparency", "ior", "roughness", "emission", "emission_sides", "texture", "eta",
-                 "k", "coat"});
+                 "transparency", "ior", "roughness", "distribution", "emission", "emission_sides",
+                 "texture", "eta", "k", "coat"});
     if (auto t = n.find("type"); t && t->string() != "phong")
       t->fail(fmt::format("unknown material type '{}'; available: phong", t->string()));
     auto m = std::make_unique<Material>();
@@ -195,6 +195,13 @@ class Loader {
     if (auto v = n.find("transparency")) m->transparency = v->colour(1);
     if (auto v = n.find("ior")) m->ior = v->numberInRange(0, 1e6f, true);
     if (auto v = n.find("roughness")) m->roughness = v->numberInRange(0, 1);
+    if (auto v = n.find("distribution")) {
+      const std::string d = v->string();
+      if (d == "beckmann")
+        m->distribution = Distribution::kBeckmann;
+      else if (d != "ggx")
+        v->fail(fmt::format("unknown distribution '{}'; available: ggx, beckmann", d));
+    }
     if (n.has("eta") != n.has("k")) n.fail("a conductor needs both 'eta' and 'k'");
     if (n.has("eta")) {
       if (n.has("reflect")) n["reflect"].fail("a conductor's reflectance comes from eta and k");
