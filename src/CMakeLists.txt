@@ -28,6 +28,7 @@ add_library(kousen_core
   kousen/scene/error.cpp
   kousen/scene/json_node.cpp
   kousen/scene/mitsuba_import.cpp
+  kousen/scene/spectrum.cpp
   kousen/scene/obj_reader.cpp
   kousen/scene/import_common.cpp
   kousen/scene/pbrt_import.cpp
@@ -49,6 +50,8 @@ add_library(kousen_core
   kousen/util/parallel.cpp
 )
 target_include_directories(kousen_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+include(${PROJECT_SOURCE_DIR}/cmake/cie1931.cmake)
+target_include_directories(kousen_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kousen_core
   PUBLIC nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF OpenEXR::OpenEXR PNG::PNG JPEG::JPEG pugixml::pugixml)

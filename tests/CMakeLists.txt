@@ -39,7 +39,8 @@ add_executable(kousen_tests
 target_link_libraries(kousen_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt JPEG::JPEG)
 target_compile_definitions(kousen_tests PRIVATE
   KOUSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  KOUSEN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  KOUSEN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  KOUSEN_CIE1931_CMF="${KOUSEN_CIE1931_CMF}")
 include(GoogleTest)
 gtest_discover_tests(kousen_tests DISCOVERY_TIMEOUT 60)
 

@@ -14,6 +14,7 @@
 #include "kousen/math/transform.h"
 #include "kousen/scene/error.h"
 #include "kousen/scene/import_common.h"
+#include "kousen/scene/spectrum.h"
 
 namespace kousen {
 
@@ -176,12 +177,13 @@ class Importer {
     return {axis("x"), axis("y"), axis("z")};
   }
 
-  // rgb, spectrum (a value or λ:value pairs, averaged over three bands), float; nothing for
-  // textures (looked up by the caller).
+  // rgb, spectrum (a value, λ:value pairs or a file), float; nothing for textures (looked up by
+  // the caller).
   std::optional<Vec3> colour(const XmlFile& f, const Node& n, const std::string& name) {
     const Node p = property(n, name);
     if (!p) return std::nullopt;
-    const std::string tag = p.name(), value = attribute(f, p, "value");
+    const std::string tag = p.name();
+    const std::string value = p.attribute("filename") ? "" : attribute(f, p, "value");
     if (tag == "rgb") {
       const auto v = numbersIn(value);
       if (v.size() == 1) return Vec3{float(v[0])};
@@ -190,19 +192,20 @@ class Importer {
     }
     if (tag == "float") return Vec3{float(number(f, p))};
     if (tag == "spectrum") {
+      if (p.attribute("filename")) return spectrumFile(f, p);
       if (value.find(':') == std::string::npos) {
         const auto v = numbersIn(value);
         if (v.size() != 1) fail(f, p, "expected a value or wavelength:value pairs");
         return Vec3{float(v[0])};
       }
-      return bandAverages(f, p, value);
+      return sampledSpectrum(f, p, value);
     }
     if (tag == "texture" || tag == "ref") return std::nullopt;
     fail(f, p, "expected a colour");
   }
-  // A sampled spectrum as RGB: its mean over 580–700 nm, 490–580 nm and 400–490 nm (a stand-in
-  // for integrating against the colour matching functions), linear between the samples.
-  Vec3 bandAverages(const XmlFile& f, const Node& p, const std::string& value) {
+  // A sampled spectrum as linear sRGB, as Mitsuba's RGB variants take it (scene/spectrum.h):
+  // bounded (a reflectance) unless it is an emitter's.
+  Vec3 sampledSpectrum(const XmlFile& f, const Node& p, const std::string& value) {
     std::vector<std::pair<double, double>> samples;
     std::string t = value;
     std::replace(t.begin(), t.end(), ',', ' ');
@@ -220,27 +223,35 @@ class Importer {
         fail(f, p, fmt::format("'{}' is not wavelength:value", pair));
       samples.emplace_back(wavelength, value);
     }
-    if (samples.empty()) fail(f, p, "no wavelength:value pairs");
-    std::sort(samples.begin(), samples.end());
-    auto at = [&](double l) {
-      if (l <= samples.front().first) return samples.front().second;
-      if (l >= samples.back().first) return samples.back().second;
-      const auto hi = std::lower_bound(samples.begin(), samples.end(), std::pair{l, -1e300});
-      const auto lo = hi - 1;
-      return lo->second + (hi->second - lo->second) * (l - lo->first) / (hi->first - lo->first);
-    };
-    auto band = [&](double a, double b) {
-      double sum = 0;
-      int n = 0;
-      for (double l = a + 2.5; l < b; l += 5, ++n) sum += at(l);
-      return float(sum / n);
-    };
-    if (!warnedSpectra_) {
-      warn(f, p,
-           "sampled spectra are reduced to RGB by band averages (580-700, 490-580, 400-490 nm)");
-      warnedSpectra_ = true;
+    return spectrumOf(f, p, std::move(samples));
+  }
+  // A spectrum file as Mitsuba reads one: a wavelength and a value a line, '#' comments.
+  Vec3 spectrumFile(const XmlFile& f, const Node& p) {
+    const fs::path path = resolve(f, p, attribute(f, p, "filename"));
+    checkReadableFile(path, "spectrum");
+    std::ifstream in(path);
+    std::vector<std::pair<double, double>> samples;
+    int number = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++number;
+      if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
+        continue;
+      const auto v = numbersIn(line);
+      if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]))
+        throw InputError(
+            fmt::format("{}:{}: expected a wavelength and a value", path.string(), number));
+      samples.emplace_back(v[0], v[1]);
     }
-    return {band(580, 700), band(490, 580), band(400, 490)};
+    return spectrumOf(f, p, std::move(samples));
+  }
+  Vec3 spectrumOf(const XmlFile& f, const Node& p, std::vector<std::pair<double, double>> samples) {
+    if (samples.size() < 2) fail(f, p, "a sampled spectrum needs two wavelengths at least");
+    for (size_t i = 1; i < samples.size(); ++i)
+      if (!(samples[i].first > samples[i - 1].first))
+        fail(f, p, "the wavelengths must rise from one sample to the next");
+    bool emitter = false;
+    for (Node a = p.parent(); a; a = a.parent()) emitter |= std::string(a.name()) == "emitter";
+    return spectrumToLinearSrgb(samples, !emitter);
   }
 
   // A to_world-style <transform>: its steps applied in order.
@@ -366,14 +377,46 @@ class Importer {
     }
   }
 
+  // What a stood-in integrator changes in the picture, when rendered by the path tracer.
+  static std::string integratorStandIn(const std::string& type) {
+    if (type == "volpath" || type == "volpathmis")
+      return "participating media are ignored: no fog, smoke or light scattered inside objects";
+    if (type == "ptracer") return "the same expected image, with its noise elsewhere";
+    if (type == "prb" || type == "prb_basic" || type == "prb_projective" ||
+        type == "direct_projective")
+      return "the same expected image (Kousen does not differentiate)";
+    if (type == "stokes") return "the intensity image only: polarization is not rendered";
+    return "the image is a path-traced one, not that of this integrator";
+  }
+
   void integrator(const XmlFile& f, const Node& n) {
     const std::string type = attribute(f, n, "type");
+    if (type == "moment" || type == "aov") {
+      // Both wrap the integrator whose image they write (the moment integrator's first moment,
+      // the aov integrator's image channels); their extra channels are not rendered.
+      property(n, "aovs");
+      const Node inner = n.child("integrator");
+      if (!inner) {
+        warn(f, n,
+             fmt::format("integrator '{}' without an inner one is stood in for by the path "
+                         "tracer: the image is a path-traced one",
+                         type));
+        render_ = json{{"integrator", "path"}, {"max_depth", 100}};
+        return;
+      }
+      for (const Node& c : n.children())
+        if (c != inner) read_.insert(c.internal_object());
+      integrator(f, inner);
+      return;
+    }
     int depth = integerProperty(f, n, "max_depth", -1, -1, 1 << 30);
     if (type == "direct") {
       depth = 2;  // emitters seen directly and one bounce of their light
       property(n, "emitter_samples"), property(n, "bsdf_samples");
     } else if (type != "path") {
-      warn(f, n, fmt::format("integrator '{}' is stood in for by the path tracer", type));
+      warn(f, n,
+           fmt::format("integrator '{}' is stood in for by the path tracer: {}", type,
+                       integratorStandIn(type)));
     }
     // Mitsuba counts the camera ray as a bounce: its max_depth 2 is Kousen's 1 (direct light);
     // −1 (no limit) becomes Kousen's 100, with Russian roulette ending paths long before.
@@ -385,7 +428,10 @@ class Importer {
   void sensor(const XmlFile& f, const Node& n) {
     const std::string type = attribute(f, n, "type");
     if (type != "perspective" && type != "thinlens")
-      warn(f, n, fmt::format("sensor '{}' is stood in for by a perspective camera", type));
+      warn(f, n,
+           fmt::format("sensor '{}' is stood in for by a perspective camera: the picture "
+                       "has a perspective projection",
+                       type));
     if (const Node film = n.child("film")) {
       width_ = integerProperty(f, film, "width", 768, 1, 1 << 30);
       height_ = integerProperty(f, film, "height", 576, 1, 1 << 30);
@@ -400,9 +446,28 @@ class Importer {
       property(sampler, "seed");
       warnUnread(f, sampler);
     }
-    const double fov = numberProperty(f, n, "fov", 45) * std::numbers::pi / 180,
-                 t = std::tan(fov / 2);
-    std::string axis = stringProperty(f, n, "fov_axis", "x");
+    // The field of view as Mitsuba's parse_fov has it: `fov` along `fov_axis`, or else that of
+    // a focal length (`focal_length`, "50mm" by default) on 35 mm film, which spans the film's
+    // 36 × 24 mm diagonal and so is taken along the image's diagonal.
+    const Node fovNode = property(n, "fov"), focalNode = property(n, "focal_length");
+    if (fovNode && focalNode) fail(f, n, "give either 'fov' or 'focal_length', not both");
+    double degrees;
+    std::string axis;
+    if (fovNode) {
+      degrees = number(f, fovNode);
+      axis = stringProperty(f, n, "fov_axis", "x");
+    } else {
+      std::string length = focalNode ? attribute(f, focalNode, "value") : "50mm";
+      if (length.size() > 2 && length.ends_with("mm")) length.resize(length.size() - 2);
+      const auto value = numbersIn(length);
+      if (value.size() != 1 || !(value[0] > 0) || !std::isfinite(value[0]))
+        fail(f, focalNode ? focalNode : n, "the focal length must be a positive number of mm");
+      degrees = 2 * std::atan(std::hypot(36.0, 24.0) / (2 * value[0])) * 180 / std::numbers::pi;
+      axis = "diagonal";
+      property(n, "fov_axis");
+    }
+    if (!(degrees > 0 && degrees < 180)) fail(f, n, "the field of view must be between 0 and 180");
+    const double fov = degrees * std::numbers::pi / 180, t = std::tan(fov / 2);
     if (axis == "smaller") axis = width_ < height_ ? "x" : "y";
     if (axis == "larger") axis = width_ < height_ ? "y" : "x";
     const double aspect = double(width_) / height_;
@@ -411,6 +476,9 @@ class Importer {
     if (axis == "diagonal") {
       const double d = std::hypot(double(width_), double(height_));
       right = t * width_ / d, top = t * height_ / d;
+    } else if (axis != "x" && axis != "y") {
+      fail(f, n,
+           fmt::format("unknown fov_axis '{}'; available: x, y, diagonal, smaller, larger", axis));
     }
     // Mitsuba's image right is the camera's −x (look_at's +x is "left").
     camera_ = importedCamera(toWorld(f, n), {-1, 0, 0}, right, top);
@@ -434,7 +502,10 @@ class Importer {
       return "gaussian";
     }
     if (type != "mitchell")
-      warn(f, n, fmt::format("filter '{}' is stood in for by 'gaussian'", type));
+      warn(f, n,
+           fmt::format("filter '{}' is stood in for by 'gaussian': edges and fine detail "
+                       "are as soft as a Gaussian filter makes them",
+                       type));
     return type == "mitchell" ? json("mitchell") : json("gaussian");
   }
 
@@ -449,16 +520,24 @@ class Importer {
     }
     return number(f, p);
   }
-  double alpha(const XmlFile& f, const Node& n) {
-    if (stringProperty(f, n, "distribution", "beckmann") == "beckmann" && !warnedBeckmann_) {
-      warn(f, n, "Beckmann microfacets are rendered as GGX of the same alpha");
-      warnedBeckmann_ = true;
-    }
+  // The microfacet width of a rough BSDF, and its distribution into `m` (Mitsuba's default is
+  // Beckmann: docs/import.md).
+  double alpha(const XmlFile& f, const Node& n, json& m) {
+    const std::string distribution = stringProperty(f, n, "distribution", "beckmann");
+    if (distribution == "beckmann")
+      m["distribution"] = "beckmann";
+    else if (distribution != "ggx")
+      fail(f, n,
+           fmt::format("unknown microfacet distribution '{}'; available: beckmann, ggx",
+                       distribution));
     const Node u = property(n, "alpha_u");
     double a = numberProperty(f, n, "alpha", 0.1);
     if (u) {
       const double au = number(f, u), av = numberProperty(f, n, "alpha_v", au);
-      if (au != av) warn(f, n, "anisotropic roughness is stood in for by the mean alpha");
+      if (au != av)
+        warn(f, n,
+             "anisotropic roughness is stood in for by the mean alpha: highlights are round "
+             "where they would be stretched");
       a = 0.5 * (au + av);
     }
     property(n, "sample_visible");
@@ -504,27 +583,35 @@ class Importer {
       } else if (auto index = metalIndex(material)) {
         m["eta"] = vec3Json(index->first), m["k"] = vec3Json(index->second);
       } else {
-        warn(f, n, fmt::format("conductor '{}' is not known; stood in for by gold", material));
+        warn(f, n,
+             fmt::format("conductor '{}' is not known; stood in for by gold: the metal has "
+                         "gold's colour",
+                         material));
         const auto gold = *metalIndex("Au");
         m["eta"] = vec3Json(gold.first), m["k"] = vec3Json(gold.second);
       }
-      if (type == "roughconductor") m["roughness"] = alpha(f, n);
+      if (type == "roughconductor") m["roughness"] = alpha(f, n, m);
       property(n, "specular_reflectance");
     } else if (type == "dielectric" || type == "roughdielectric" || type == "thindielectric") {
       const double ratio = ior(f, n, "int_ior", 1.5046) / ior(f, n, "ext_ior", 1.000277);
       m = json{{"diffuse", 0}, {"transmit", 1}, {"ior", type == "thindielectric" ? 1.0 : ratio}};
       if (type == "thindielectric")
-        warn(f, n, "thindielectric is stood in for by a see-through dielectric of index 1");
-      if (type == "roughdielectric") m["roughness"] = alpha(f, n);
+        warn(f, n,
+             "thindielectric is stood in for by a see-through dielectric of index 1: the pane "
+             "shows no reflections");
+      if (type == "roughdielectric") m["roughness"] = alpha(f, n, m);
       property(n, "specular_reflectance"), property(n, "specular_transmittance");
     } else if (type == "plastic" || type == "roughplastic") {
       colourOrTexture(f, n, "diffuse_reflectance", Vec3{0.5f}, m);
       const double ratio = ior(f, n, "int_ior", 1.49) / ior(f, n, "ext_ior", 1.000277);
       m["coat"] = json{{"ior", std::max(1.0, ratio)},
-                       {"roughness", type == "roughplastic" ? alpha(f, n) : 0.0}};
+                       {"roughness", type == "roughplastic" ? alpha(f, n, m) : 0.0}};
       property(n, "nonlinear"), property(n, "specular_reflectance");
     } else {
-      warn(f, n, fmt::format("BSDF '{}' is stood in for by grey diffuse 0.5", type));
+      warn(f, n,
+           fmt::format("BSDF '{}' is stood in for by grey diffuse 0.5: the surface loses "
+                       "its colour, gloss and transparency",
+                       type));
       return json{{"diffuse", 0.5}};
     }
     warnUnread(f, n);
@@ -553,7 +640,10 @@ class Importer {
                   {"scale", 2 * scale},
                   {"colours", json::array({vec3Json(a), vec3Json(b)})}};
     }
-    warn(f, n, fmt::format("texture '{}' is stood in for by a checkerboard", type));
+    warn(f, n,
+         fmt::format("texture '{}' is stood in for by a checkerboard: the surface shows "
+                     "a grey checker pattern instead",
+                     type));
     return json{{"type", "checker"}};
   }
 
@@ -601,7 +691,8 @@ class Importer {
                           {"scale", numberProperty(f, n, "scale", 1)},
                           {"transform", transformJson(Transform::rotate({0, 1, 0}, 180).then(m))}};
     } else {
-      warn(f, n, fmt::format("emitter '{}' is not supported; left out", type));
+      warn(f, n,
+           fmt::format("emitter '{}' is not supported; left out: its light is missing", type));
       return;
     }
     warnUnread(f, n);
@@ -654,7 +745,10 @@ class Importer {
       warnUnread(f, n);
       return;
     } else {
-      warn(f, n, fmt::format("shape '{}' is not supported; left out", type));
+      warn(f, n,
+           fmt::format("shape '{}' is not supported; left out: it is missing from the "
+                       "picture",
+                       type));
       return;
     }
     if (!m.isIdentity()) object["transform"] = transformJson(m);
@@ -711,7 +805,7 @@ class Importer {
   std::vector<std::pair<const XmlFile*, Node>> pendingShapes_;
   std::vector<fs::path> searchPaths_;
   std::set<const void*> read_;  // property elements some reader looked at
-  bool warnedSpectra_ = false, warnedBeckmann_ = false;
+
   int width_ = 768, height_ = 576;
   json camera_, image_ = json{{"width", 768}, {"height", 576}, {"spp", 4}},
                 render_ = json{{"integrator", "path"}, {"max_depth", 100}};
