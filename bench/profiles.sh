@@ -28,16 +28,31 @@ for entry in "${scenes[@]}"; do
     # shellcheck disable=SC2086
     perf record -q -F 2000 -o "$work/$name.$which.data" $bin render $args --threads 2 -q \
       -o "$work/out.exr" 2> /dev/null
-    perf report -i "$work/$name.$which.data" --no-children --sort symbol 2> /dev/null |
-      grep -v '^#' | grep '%' | sed 's/\[\.\] //; s/^ *//' |
-      awk '{p=$1; sub(/%/,"",p); if (p+0 >= 2) {$1=""; print p "\t" substr($0,2)}}' |
-      sed 's/(.*//' | head -12 > "$work/$name.$which.txt"
+    # "12.34%  [.] kousen::Bvh8::intersect(kousen::Ray const&) const": the share and the name
+    # without its parameters (but with "(anonymous namespace)" kept).
+    perf report -i "$work/$name.$which.data" --no-children --sort symbol --stdio -q 2> /dev/null |
+      python3 -c '
+import re, sys
+rows = []
+for line in sys.stdin:
+    m = re.match(r"\s*([0-9.]+)%\s+\[[^]]*\]\s+(.*)", line)
+    if not m or float(m.group(1)) < 2: continue
+    name = re.split(r"\s{2,}", m.group(2).strip())[0].replace("(anonymous namespace)", "{anon}")
+    name = re.sub(r"\(.*", "", name).strip().replace("{anon}", "(anonymous namespace)")
+    if name.startswith("std::_Function_handler"): name = "render: the tile loop"
+    rows.append(f"{m.group(1)}\t{name}")
+print("\n".join(rows[:12]))' > "$work/$name.$which.txt"
   done
   echo "### $name ($args)"
   echo
   echo "| at $( [[ -n ${BASE:-} ]] && echo "$BASE" || echo base) | % | now | % |"
   echo "|---|---|---|---|"
-  paste -d'\t' "$work/$name.base.txt" "$work/$name.now.txt" |
-    awk -F'\t' '{printf "| %s | %s | %s | %s |\n", $2, $1, $4, $3}'
+  python3 - "$work/$name.base.txt" "$work/$name.now.txt" <<'PY'
+import itertools, sys
+rows = [open(f).read().splitlines() for f in sys.argv[1:3]]
+for a, b in itertools.zip_longest(*rows, fillvalue="\t"):
+    (pa, na), (pb, nb) = a.split("\t"), b.split("\t")
+    print(f"| {na} | {pa} | {nb} | {pb} |")
+PY
   echo
 done
