@@ -24,7 +24,7 @@
 #include <optional>
 #include <string>
 
-#include "kousen/accel/ray_batch.h"
+#include "kousen/rays/ray_batch.h"
 #include "kousen/scene/mesh_file.h"
 
 using namespace kousen;

@@ -3,8 +3,8 @@
 #include <cstring>
 
 #include "fuzz_input.h"
-#include "kousen/scene/error.h"
 #include "kousen/scene/gltf_reader.h"
+#include "kousen/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;

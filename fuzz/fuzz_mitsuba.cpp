@@ -3,9 +3,9 @@
 #include <string>
 
 #include "fuzz_input.h"
-#include "kousen/scene/error.h"
 #include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/scene_loader.h"
+#include "kousen/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<std::string> warnings;

@@ -1,7 +1,7 @@
 // The rays.md batch and hit readers.
 #include "fuzz_input.h"
-#include "kousen/accel/ray_batch.h"
-#include "kousen/scene/error.h"
+#include "kousen/rays/ray_batch.h"
+#include "kousen/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto path = kousen::fuzz::asFile(data, size, ".rays");

@@ -4,17 +4,18 @@ add_library(kousen_core
   kousen/geometry/triangle.cpp
   kousen/geometry/plane.cpp
   kousen/geometry/metaballs.cpp
-  kousen/geometry/mesh_shape.cpp
+  kousen/accel/mesh_shape.cpp
   kousen/geometry/instance.cpp
   kousen/geometry/sphere_mesh.cpp
   kousen/math/animated_transform.cpp
   kousen/math/polynomial.cpp
   kousen/accel/linear.cpp
-  kousen/accel/bvh_tree.cpp
+  kousen/geometry/bvh_tree.cpp
   kousen/accel/bvh.cpp
   kousen/accel/bvh8.cpp
   kousen/accel/bvh8_build.cpp
-  kousen/accel/ray_batch.cpp
+  kousen/rays/ray_file.cpp
+  kousen/rays/ray_batch.cpp
   kousen/camera/camera.cpp
   kousen/light/light.cpp
   kousen/light/spherical_triangle.cpp
@@ -25,7 +26,7 @@ add_library(kousen_core
   kousen/light/environment.cpp
   kousen/scene/scene.cpp
   kousen/scene/limits.cpp
-  kousen/scene/error.cpp
+  kousen/util/error.cpp
   kousen/scene/json_node.cpp
   kousen/scene/mitsuba_import.cpp
   kousen/scene/spectrum.cpp
@@ -39,8 +40,8 @@ add_library(kousen_core
   kousen/render/whitted.cpp
   kousen/render/path.cpp
   kousen/render/aov.cpp
-  kousen/render/sampler.cpp
-  kousen/render/filter.cpp
+  kousen/sampling/sampler.cpp
+  kousen/sampling/filter.cpp
   kousen/render/renderer.cpp
   kousen/render/film.cpp
   kousen/render/checkpoint.cpp

@@ -52,3 +52,6 @@ target_compile_definitions(kousen_cli_tests PRIVATE
   KOUSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(kousen_cli_tests kousen)
 gtest_discover_tests(kousen_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The folders of src/kousen include only downward (docs/architecture.md, "Layers").
+add_test(NAME Layers.IncludesPointOnlyDown COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)

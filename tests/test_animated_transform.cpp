@@ -6,8 +6,8 @@
 
 #include <random>
 
+#include "kousen/accel/mesh_shape.h"
 #include "kousen/geometry/instance.h"
-#include "kousen/geometry/mesh_shape.h"
 #include "kousen/math/animated_transform.h"
 
 namespace kousen {

@@ -11,8 +11,8 @@
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
+#include "kousen/accel/mesh_shape.h"
 #include "kousen/geometry/instance.h"
-#include "kousen/geometry/mesh_shape.h"
 #include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"

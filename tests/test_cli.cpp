@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "kousen/accel/ray_batch.h"
 #include "kousen/image/image_io.h"
+#include "kousen/rays/ray_batch.h"
 
 namespace kousen {
 namespace {

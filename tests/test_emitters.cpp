@@ -11,7 +11,7 @@
 #include "kousen/accel/linear.h"
 #include "kousen/geometry/sphere.h"
 #include "kousen/light/emitters.h"
-#include "kousen/render/sampler.h"
+#include "kousen/sampling/sampler.h"
 
 namespace kousen {
 namespace {

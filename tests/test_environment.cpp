@@ -14,7 +14,7 @@
 #include "kousen/image/image_io.h"
 #include "kousen/light/environment.h"
 #include "kousen/render/path.h"
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

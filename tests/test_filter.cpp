@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "kousen/render/filter.h"
-#include "kousen/render/sampler.h"
+#include "kousen/sampling/filter.h"
+#include "kousen/sampling/sampler.h"
 #include "test_util.h"
 
 namespace kousen {

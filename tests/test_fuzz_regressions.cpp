@@ -6,11 +6,11 @@
 #include <chrono>
 #include <filesystem>
 
-#include "kousen/accel/ray_batch.h"
-#include "kousen/scene/error.h"
+#include "kousen/rays/ray_batch.h"
 #include "kousen/scene/obj_reader.h"
 #include "kousen/scene/ply_reader.h"
 #include "kousen/scene/scene_loader.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 namespace {

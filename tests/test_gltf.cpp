@@ -4,9 +4,9 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 
-#include "kousen/scene/error.h"
 #include "kousen/scene/gltf_reader.h"
 #include "kousen/scene/mesh_file.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

@@ -14,8 +14,8 @@
 
 #include "kousen/image/compare.h"
 #include "kousen/image/image_io.h"
-#include "kousen/scene/error.h"
 #include "kousen/util/atomic_file.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

@@ -21,9 +21,9 @@
 #include "kousen/image/image_io.h"
 #include "kousen/render/aov.h"
 #include "kousen/render/path.h"
-#include "kousen/scene/error.h"
 #include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/scene_loader.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

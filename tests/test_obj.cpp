@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "kousen/scene/error.h"
 #include "kousen/scene/mesh_file.h"
 #include "kousen/scene/obj_reader.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "kousen/render/optics.h"
+#include "kousen/material/optics.h"
 
 namespace kousen {
 namespace {

@@ -9,9 +9,9 @@
 #include <numbers>
 
 #include "kousen/render/path.h"
-#include "kousen/scene/error.h"
 #include "kousen/scene/pbrt_import.h"
 #include "kousen/scene/scene_loader.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

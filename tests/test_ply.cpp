@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "kousen/scene/error.h"
 #include "kousen/scene/ply_reader.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "kousen/accel/ray_batch.h"
 #include "kousen/geometry/sphere_mesh.h"
-#include "kousen/scene/error.h"
+#include "kousen/rays/ray_batch.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 namespace {

@@ -5,7 +5,7 @@
 #include <set>
 #include <vector>
 
-#include "kousen/render/sampler.h"
+#include "kousen/sampling/sampler.h"
 
 namespace kousen {
 namespace {

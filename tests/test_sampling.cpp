@@ -9,8 +9,8 @@
 #include <numbers>
 #include <vector>
 
-#include "kousen/render/sampler.h"
-#include "kousen/render/sampling.h"
+#include "kousen/sampling/sampler.h"
+#include "kousen/sampling/warp.h"
 
 namespace kousen {
 namespace {

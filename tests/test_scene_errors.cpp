@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

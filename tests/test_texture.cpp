@@ -2,7 +2,7 @@
 
 #include "kousen/image/image_io.h"
 #include "kousen/material/texture.h"
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 #include "test_util.h"
 
 namespace kousen {

@@ -8,8 +8,8 @@
 #include <numbers>
 
 #include "kousen/camera/camera.h"
-#include "kousen/render/sampler.h"
-#include "kousen/render/sampling.h"
+#include "kousen/sampling/sampler.h"
+#include "kousen/sampling/warp.h"
 #include "test_util.h"
 
 namespace kousen {

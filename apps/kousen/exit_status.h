@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

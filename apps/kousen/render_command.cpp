@@ -19,9 +19,9 @@
 #include "kousen/render/path.h"
 #include "kousen/render/renderer.h"
 #include "kousen/render/whitted.h"
-#include "kousen/scene/error.h"
 #include "kousen/scene/scene_loader.h"
 #include "kousen/util/atomic_file.h"
+#include "kousen/util/error.h"
 #include "kousen/util/parallel.h"
 #include "progress.h"
 

@@ -7,7 +7,7 @@
 #include <optional>
 
 #include "exit_status.h"
-#include "kousen/accel/ray_batch.h"
+#include "kousen/rays/ray_batch.h"
 #include "kousen/scene/mesh_file.h"
 #include "kousen/util/parallel.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "kousen/geometry/mesh_shape.h"
+#include "kousen/accel/mesh_shape.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
 

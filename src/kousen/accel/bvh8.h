@@ -18,7 +18,7 @@
 #include <span>
 #include <vector>
 
-#include "kousen/accel/bvh_tree.h"
+#include "kousen/geometry/bvh_tree.h"
 #include "kousen/geometry/shape.h"
 #include "kousen/geometry/triangle.h"
 #include "kousen/math/lanes4.h"

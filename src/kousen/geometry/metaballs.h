@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "kousen/accel/bvh_tree.h"
+#include "kousen/geometry/bvh_tree.h"
 #include "kousen/geometry/shape.h"
 
 namespace kousen {

@@ -23,8 +23,8 @@
 #include <sstream>
 #include <vector>
 
-#include "kousen/scene/error.h"
 #include "kousen/util/atomic_file.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

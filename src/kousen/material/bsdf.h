@@ -4,7 +4,7 @@
 
 #include "kousen/material/material.h"
 #include "kousen/material/microfacet.h"
-#include "kousen/render/sampler.h"
+#include "kousen/sampling/sampler.h"
 
 namespace kousen {
 

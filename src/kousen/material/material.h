@@ -4,9 +4,9 @@
 #include <string>
 
 #include "kousen/material/microfacet.h"
+#include "kousen/material/optics.h"
 #include "kousen/material/texture.h"
 #include "kousen/math/vec.h"
-#include "kousen/render/optics.h"
 
 namespace kousen {
 

@@ -5,9 +5,9 @@
 #include <cstring>
 #include <fstream>
 
-#include "kousen/scene/error.h"
 #include "kousen/scene/mesh_file.h"
 #include "kousen/util/atomic_file.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

@@ -3,7 +3,7 @@
 
 #include "kousen/geometry/ray.h"
 #include "kousen/render/ray_counts.h"
-#include "kousen/render/sampler.h"
+#include "kousen/sampling/sampler.h"
 
 namespace kousen {
 

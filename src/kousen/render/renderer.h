@@ -7,8 +7,8 @@
 #include "kousen/camera/camera.h"
 #include "kousen/image/image.h"
 #include "kousen/render/film.h"
-#include "kousen/render/filter.h"
 #include "kousen/render/integrator.h"
+#include "kousen/sampling/filter.h"
 
 namespace kousen {
 

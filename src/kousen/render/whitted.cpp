@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "kousen/geometry/spawn.h"
-#include "kousen/render/optics.h"
-#include "kousen/render/sampling.h"
+#include "kousen/material/optics.h"
+#include "kousen/sampling/warp.h"
 
 namespace kousen {
 

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "kousen/math/transform.h"
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

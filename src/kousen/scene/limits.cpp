@@ -4,7 +4,7 @@
 
 #include <charconv>
 
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

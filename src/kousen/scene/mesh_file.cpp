@@ -4,10 +4,10 @@
 
 #include <algorithm>
 
-#include "kousen/scene/error.h"
 #include "kousen/scene/gltf_reader.h"
 #include "kousen/scene/obj_reader.h"
 #include "kousen/scene/ply_reader.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

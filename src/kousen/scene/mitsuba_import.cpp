@@ -12,9 +12,9 @@
 #include <sstream>
 
 #include "kousen/math/transform.h"
-#include "kousen/scene/error.h"
 #include "kousen/scene/import_common.h"
 #include "kousen/scene/spectrum.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

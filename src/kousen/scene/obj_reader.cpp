@@ -10,7 +10,7 @@
 #include <fstream>
 #include <unordered_map>
 
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

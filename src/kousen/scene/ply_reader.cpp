@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

@@ -12,7 +12,7 @@
 #include "kousen/light/environment.h"
 #include "kousen/light/light.h"
 #include "kousen/material/material.h"
-#include "kousen/render/filter.h"
+#include "kousen/sampling/filter.h"
 
 namespace kousen {
 

@@ -12,18 +12,18 @@
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
+#include "kousen/accel/mesh_shape.h"
 #include "kousen/geometry/instance.h"
-#include "kousen/geometry/mesh_shape.h"
 #include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/plane.h"
 #include "kousen/geometry/sphere.h"
 #include "kousen/geometry/triangle.h"
 #include "kousen/image/image_io.h"
-#include "kousen/scene/error.h"
 #include "kousen/scene/json_node.h"
 #include "kousen/scene/mesh_file.h"
 #include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/pbrt_import.h"
+#include "kousen/util/error.h"
 
 namespace kousen {
 

@@ -1,58 +1,16 @@
-#include "kousen/accel/ray_batch.h"
-
-#include <fmt/format.h>
+#include "kousen/rays/ray_batch.h"
 
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <numbers>
 
 #include "kousen/geometry/spawn.h"
 #include "kousen/math/hash.h"
-#include "kousen/scene/error.h"
-#include "kousen/scene/mesh_file.h"
-#include "kousen/util/atomic_file.h"
+#include "kousen/sampling/warp.h"
 #include "kousen/util/parallel.h"
 
 namespace kousen {
 
 namespace {
-
-template <class Record>
-std::vector<Record> readRecords(const std::filesystem::path& path, const char magic[8]) {
-  checkReadableFile(path, "ray batch");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  const uint64_t size = uint64_t(in.tellg());
-  in.seekg(0);
-  char head[8] = {};
-  uint64_t count = 0;
-  in.read(head, 8);
-  in.read(reinterpret_cast<char*>(&count), 8);
-  if (!in || std::memcmp(head, magic, 8) != 0)
-    throw InputError(fmt::format("{}: not a {:.8} file (bad magic)", path.string(), magic));
-  if (count != (size - 16) / sizeof(Record) || (size - 16) % sizeof(Record) != 0)
-    throw InputError(fmt::format("{}: claims {} records, but its {} bytes hold {}", path.string(),
-                                 count, size, (size - 16) / sizeof(Record)));
-  std::vector<Record> records(count);
-  in.read(reinterpret_cast<char*>(records.data()), std::streamsize(count * sizeof(Record)));
-  if (!in) throw InputError(fmt::format("{}: truncated", path.string()));
-  return records;
-}
-
-template <class Record>
-void writeRecords(const std::filesystem::path& path, const char magic[8],
-                  const std::vector<Record>& records) {
-  replaceAtomically(path, [&](const std::filesystem::path& tmp) {
-    std::ofstream out(tmp, std::ios::binary);
-    const uint64_t count = records.size();
-    out.write(magic, 8);
-    out.write(reinterpret_cast<const char*>(&count), 8);
-    out.write(reinterpret_cast<const char*>(records.data()),
-              std::streamsize(count * sizeof(Record)));
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
-  });
-}
 
 bool finite(const RayRecord& r) {
   return std::isfinite(r.ox) && std::isfinite(r.oy) && std::isfinite(r.oz) && std::isfinite(r.dx) &&
@@ -69,19 +27,6 @@ Ray toRay(const RayRecord& r) {
 }
 
 }  // namespace
-
-std::vector<RayRecord> readRays(const std::filesystem::path& path) {
-  return readRecords<RayRecord>(path, "RAYS0001");
-}
-void writeRays(const std::filesystem::path& path, const std::vector<RayRecord>& rays) {
-  writeRecords(path, "RAYS0001", rays);
-}
-std::vector<HitRecord> readHits(const std::filesystem::path& path) {
-  return readRecords<HitRecord>(path, "HITS0001");
-}
-void writeHits(const std::filesystem::path& path, const std::vector<HitRecord>& hits) {
-  writeRecords(path, "HITS0001", hits);
-}
 
 std::vector<HitRecord> traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays,
                                   bool occlusion, int threads) {
@@ -107,15 +52,6 @@ void traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays, bool 
       }
     }
   });
-}
-
-bool hitsAgree(const HitRecord& a, const HitRecord& b) {
-  const bool aHit = a.prim != kMissPrim, bHit = b.prim != kMissPrim;
-  if (aHit != bHit) return false;
-  if (!aHit) return true;
-  if ((a.prim == kOccludedPrim) != (b.prim == kOccludedPrim)) return false;
-  return a.prim == kOccludedPrim ||
-         std::abs(a.t - b.t) <= 1e-4f * std::max(std::abs(a.t), std::abs(b.t));
 }
 
 std::vector<RayRecord> makeBatch(const MeshShape& mesh, BatchKind kind, size_t count,
@@ -176,16 +112,9 @@ std::vector<RayRecord> makeBatch(const MeshShape& mesh, BatchKind kind, size_t c
       push(s.o, s.d, s.tMax);
       continue;
     }
-    // Cosine-distributed about the (front-facing) normal, by Malley's method.
+    // Cosine-distributed about the (front-facing) normal.
     const size_t key = i + pass * side * side;
-    const float r1 = uniform(key, 5), r2 = uniform(key, 6);
-    const float rr = std::sqrt(r1), phi = 2 * std::numbers::pi_v<float> * r2;
-    const Vec3 n = si.ng;
-    const Vec3 t =
-        normalize(std::abs(n.x) > 0.9f ? cross(n, Vec3{0, 1, 0}) : cross(n, Vec3{1, 0, 0}));
-    const Vec3 b = cross(n, t);
-    const Vec3 d =
-        t * (rr * std::cos(phi)) + b * (rr * std::sin(phi)) + n * std::sqrt(std::max(0.0f, 1 - r1));
+    const Vec3 d = cosineHemisphere(si.ng, {uniform(key, 5), uniform(key, 6)});
     const Ray s = spawnRay(si, d);
     push(s.o, s.d, kInfinity);
   }

@@ -1,4 +1,4 @@
-#include "kousen/render/filter.h"
+#include "kousen/sampling/filter.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "kousen/accel/bvh_tree.h"
+#include "kousen/geometry/bvh_tree.h"
 
 #include <algorithm>
 #include <array>

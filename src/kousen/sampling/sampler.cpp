@@ -1,4 +1,4 @@
-#include "kousen/render/sampler.h"
+#include "kousen/sampling/sampler.h"
 
 #include <array>
 #include <type_traits>

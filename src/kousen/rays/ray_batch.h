@@ -1,34 +1,13 @@
 #pragma once
-// The ray batch and hit record files of ../shared/formats/rays.md, for handing the very same
-// rays to Kousen and to another tracer and comparing the answers ray by ray.
+// Tracing a ray batch through a mesh's tree, and making batches to benchmark a mesh with.
 
 #include <cstdint>
-#include <filesystem>
 #include <vector>
 
-#include "kousen/geometry/mesh_shape.h"
+#include "kousen/accel/mesh_shape.h"
+#include "kousen/rays/ray_file.h"
 
 namespace kousen {
-
-struct RayRecord {
-  float ox, oy, oz, tmin, dx, dy, dz, tmax;
-};
-
-struct HitRecord {
-  float t;
-  uint32_t prim;
-  float u, v;
-};
-
-inline constexpr uint32_t kMissPrim = 0xFFFFFFFF;
-inline constexpr uint32_t kOccludedPrim = 0xFFFFFFFE;
-
-// Throw InputError naming the file on a bad magic, a count the file cannot hold, or a short
-// file; std::runtime_error when writing fails. Writes are atomic.
-std::vector<RayRecord> readRays(const std::filesystem::path& path);
-void writeRays(const std::filesystem::path& path, const std::vector<RayRecord>& rays);
-std::vector<HitRecord> readHits(const std::filesystem::path& path);
-void writeHits(const std::filesystem::path& path, const std::vector<HitRecord>& hits);
 
 // Closest hits (or occlusion answers) for every ray, in parallel. Rays with a NaN or infinite
 // component, or an empty interval, miss.
@@ -38,10 +17,6 @@ std::vector<HitRecord> traceBatch(const MeshShape& mesh, const std::vector<RayRe
 // timing them measures the tracing, not page faults.
 void traceBatch(const MeshShape& mesh, const std::vector<RayRecord>& rays, bool occlusion,
                 int threads, std::vector<HitRecord>& hits);
-
-// Two answers agree when both miss (or are clear), both are occluded, or both hit with t equal
-// to a relative 1e-4 (rays.md).
-bool hitsAgree(const HitRecord& a, const HitRecord& b);
 
 // Batches for benchmarking a mesh, reproducible from the seed:
 enum class BatchKind {

@@ -1,4 +1,4 @@
-#include "kousen/scene/error.h"
+#include "kousen/util/error.h"
 
 #include <fmt/format.h>
 

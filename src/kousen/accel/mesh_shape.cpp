@@ -1,4 +1,4 @@
-#include "kousen/geometry/mesh_shape.h"
+#include "kousen/accel/mesh_shape.h"
 
 #include "kousen/util/parallel.h"
 
