@@ -90,7 +90,7 @@ TEST(Cli, HitmaskAovIsRedAndBlack) {
   int red = 0;
   for (const Rgb& p : img.pixels) {
     ASSERT_TRUE(p == Rgb(1, 0, 0) || p == Rgb(0.0f));
-    red += p.x == 1;
+    red += p.r == 1;
   }
   EXPECT_GT(red, 0);
   EXPECT_LT(red, 32 * 24);

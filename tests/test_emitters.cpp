@@ -61,7 +61,7 @@ TEST(Emitters, ConeSamplesEstimateTheIrradianceUnderASphere) {
       Sampler s(7, uint32_t(i));
       const auto ls = emitters.sample({0, 0, 0}, s.get2D(), 0.5f);
       ASSERT_TRUE(ls);
-      sum += ls->radiance.x * ls->wi.y / ls->pdf;
+      sum += ls->radiance.r * ls->wi.y / ls->pdf;
     }
     const double expected = std::numbers::pi * 2 / (d * d);
     EXPECT_NEAR(sum / n, expected, 3e-3 * expected) << "d = " << d;

@@ -122,10 +122,10 @@ TEST(EnvironmentMap, DirectionsFindTheTexelAtan2AndAcosGive) {
       const bool nearRow = std::abs(fy - std::round(fy)) < 1e-5 * h;
       const bool nearColumn = std::abs(fx - std::round(fx)) < 1e-5 * w || std::sin(theta) < 1e-6;
       if (!nearRow) {
-        ASSERT_EQ(c.y, float(std::min(h - 1, int(fy)))) << d.x << " " << d.y << " " << d.z;
+        ASSERT_EQ(c.g, float(std::min(h - 1, int(fy)))) << d.x << " " << d.y << " " << d.z;
       }
       if (!nearColumn) {
-        ASSERT_EQ(c.x, float(std::min(w - 1, int(fx)) % w)) << d.x << " " << d.y << " " << d.z;
+        ASSERT_EQ(c.r, float(std::min(w - 1, int(fx)) % w)) << d.x << " " << d.y << " " << d.z;
       }
       ++checked;
     }
@@ -183,7 +183,7 @@ TEST(EnvironmentMap, LambertianPlaneUnderTheSky) {
   };
   auto mean = [](const Image& img) {
     double s = 0;
-    for (const Rgb& p : img.pixels) s += p.x;
+    for (const Rgb& p : img.pixels) s += p.r;
     return s / double(img.pixels.size());
   };
   Image uniform(16, 8);
@@ -236,7 +236,7 @@ TEST(EqualAreaMap, HemispheresLandWhereTheTransformPutsThem) {
                          -std::sin(theta) * std::cos(phi)};
         const float z = normalize(lightFromWorld.vector(world)).z;
         if (std::abs(z) < 0.15f) continue;  // the blurred seam
-        EXPECT_NEAR(e.at(column, row).x, z > 0 ? 1 : 0, 1e-3f) << row << ", " << column;
+        EXPECT_NEAR(e.at(column, row).r, z > 0 ? 1 : 0, 1e-3f) << row << ", " << column;
         ++checked;
       }
     EXPECT_GT(checked, 1200);

@@ -96,7 +96,7 @@ TEST(ImageIo, DataEncodingIsLinear) {
   img.at(0, 0) = {0.5f, 0.25f, 1};
   writeImage(img, tempPath("kousen-data.png"), Encoding::kData);
   const Image back = readImage(tempPath("kousen-data.png"));
-  EXPECT_EQ(encodeSrgb8(back.at(0, 0).x), 128);  // stored byte was round(0.5 · 255)
+  EXPECT_EQ(encodeSrgb8(back.at(0, 0).r), 128);  // stored byte was round(0.5 · 255)
 }
 
 // A 16 × 8 JPEG of two flat 8 × 8 blocks (red-ish left, blue-ish right), 4:4:4 at quality 100,

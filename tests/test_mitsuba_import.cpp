@@ -66,7 +66,7 @@ TEST(MitsubaImport, LookAtIsRightHandedAndTheImageShowsWhatMitsubaShows) {
   const Image img = test::renderWith(s, PathIntegrator(s)).image;
   float left = 0, right = 0;
   for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 16; ++x) (x < 8 ? left : right) += img.at(x, y).x;
+    for (int x = 0; x < 16; ++x) (x < 8 ? left : right) += img.at(x, y).r;
   EXPECT_GT(right, 10 * left + 1);
 }
 
@@ -94,8 +94,8 @@ TEST(MitsubaImport, MatricesAreRowMajorAndEnvmapsLookAlongMinusZAtTheirLeftEdge)
       importXml(R"(<emitter type="envmap"><string name="filename" value="sky.pfm"/></emitter>)");
   const Scene s = loadSceneFromJson(withSky, "imported", scratchDir(), nullptr);
   ASSERT_TRUE(s.environment);
-  EXPECT_GT(s.environment->radiance({0, 0, -1}).x, 0.4f);
-  EXPECT_LT(s.environment->radiance({0, 0, 1}).x, 1e-6f);
+  EXPECT_GT(s.environment->radiance({0, 0, -1}).r, 0.4f);
+  EXPECT_LT(s.environment->radiance({0, 0, 1}).r, 1e-6f);
 }
 
 // Mitsuba's Cornell box comes in a spectral and an RGB version (the RGB one with Mitsuba's own
@@ -165,7 +165,7 @@ TEST(MitsubaImport, TheCameraCoversWhatItsFovOrFocalLengthGives) {
       const Scene s = loadSceneFromJson(scene, "imported", scratchDir(), nullptr);
       const Image mask = test::renderWith(s, AovIntegrator(s, Aov::kHitmask), 2).image;
       double covered = 0;
-      for (const Rgb& p : mask.pixels) covered += p.x;
+      for (const Rgb& p : mask.pixels) covered += p.r;
       EXPECT_NEAR(covered, expected, 0.01 * expected) << w << "x" << h << " " << c.xml;
     }
 }

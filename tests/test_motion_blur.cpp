@@ -33,7 +33,7 @@ TEST(MotionBlur, PixelsSeeTheFractionOfTheShutterTheBallCoversThem) {
     // The centre −1 + 2t is within halfChord of x for t in an interval of [0, 1].
     const float t0 = std::clamp((x - halfChord + 1) / 2, 0.0f, 1.0f);
     const float t1 = std::clamp((x + halfChord + 1) / 2, 0.0f, 1.0f);
-    EXPECT_NEAR(img.at(column, row).x, t1 - t0, 0.04f) << "x = " << x;
+    EXPECT_NEAR(img.at(column, row).r, t1 - t0, 0.04f) << "x = " << x;
   }
 }
 
@@ -66,7 +66,7 @@ void expectCoverage(const std::string& transforms,
             inside += std::abs(q.x) <= 0.3f && std::abs(q.y) <= 0.3f;
           }
       const float expected = float(inside) / (kGrid * kGrid * kTimes);
-      EXPECT_NEAR(img.at(column, row).x, expected, 0.04f) << "column " << column << ", row " << row;
+      EXPECT_NEAR(img.at(column, row).r, expected, 0.04f) << "column " << column << ", row " << row;
     }
 }
 

@@ -131,7 +131,7 @@ TEST(ObjReader, MaterialsComeFromTheMtl) {
   EXPECT_EQ(obj.materials[0].diffuse, Rgb(0.5f, 0.25f, 1));
   EXPECT_EQ(obj.materials[0].specular, Rgb(0.1f, 0.2f, 0.3f));
   EXPECT_EQ(obj.materials[0].shininess, 50);
-  EXPECT_FLOAT_EQ(obj.materials[0].transparency.x, 0.25f);
+  EXPECT_FLOAT_EQ(obj.materials[0].transparency.r, 0.25f);
 }
 
 TEST(ObjReader, ErrorsNameTheFile) {

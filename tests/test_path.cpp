@@ -39,7 +39,7 @@ TEST(PathTracer, FurnaceRadianceIsLeOverOneMinusAlbedo) {
                                                         a));
     const RenderResult r = renderPath(scene);
     const float expected = 0.5f / (1 - a);
-    EXPECT_NEAR(mean(r.image).x, expected, 0.02f * expected) << "albedo " << a;
+    EXPECT_NEAR(mean(r.image).r, expected, 0.02f * expected) << "albedo " << a;
     EXPECT_EQ(r.rays.nonFiniteSamples, 0u);
   }
 }
@@ -55,7 +55,7 @@ TEST(PathTracer, PointLightOnALambertianPlane) {
     "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0],
                  "material": {"diffuse": 0.5}}]})");
   const float expected = 0.5f * std::numbers::inv_pi_v<float> * 3 / 4;
-  for (const Rgb& p : renderPath(scene).image.pixels) EXPECT_NEAR(p.x, expected, 1e-3f * expected);
+  for (const Rgb& p : renderPath(scene).image.pixels) EXPECT_NEAR(p.r, expected, 1e-3f * expected);
 }
 
 // A sphere of radius R and radiance Le whose centre is d above the plane gives irradiance
@@ -73,7 +73,7 @@ TEST(PathTracer, SphericalAreaLightAllStrategiesAgreeWithTheAnalyticValue) {
   const float expected = 0.5f * 4 * 0.25f / 4;
   for (Strategy s : {Strategy::kMis, Strategy::kLightOnly, Strategy::kBsdfOnly}) {
     const Rgb m = mean(renderPath(scene, s).image);
-    EXPECT_NEAR(m.x, expected, 0.04f * expected) << "strategy " << int(s);
+    EXPECT_NEAR(m.r, expected, 0.04f * expected) << "strategy " << int(s);
   }
   EXPECT_EQ(PathIntegrator(scene).emitterCount(), 1u);
 }
@@ -90,11 +90,11 @@ TEST(PathTracer, TriangleLightStrategiesAgree) {
                 {"type": "triangle", "vertices": [[-1, 2, -1], [1, 2, -1], [1, 2, 1]], "material": "light"},
                 {"type": "triangle", "vertices": [[-1, 2, -1], [1, 2, 1], [-1, 2, 1]], "material": "light"}]})");
   EXPECT_EQ(PathIntegrator(scene).emitterCount(), 2u);
-  const float mis = mean(renderPath(scene, Strategy::kMis).image).x;
+  const float mis = mean(renderPath(scene, Strategy::kMis).image).r;
   // The quad subtends a solid angle whose cosine-weighted share is ~0.2 of the hemisphere.
   EXPECT_GT(mis, 0.05f);
   for (Strategy s : {Strategy::kLightOnly, Strategy::kBsdfOnly})
-    EXPECT_NEAR(mean(renderPath(scene, s).image).x, mis, 0.04f * mis) << "strategy " << int(s);
+    EXPECT_NEAR(mean(renderPath(scene, s).image).r, mis, 0.04f * mis) << "strategy " << int(s);
 }
 
 // The same quad light seen in rough reflection and refraction: a rough mirror, a rough gold
@@ -125,10 +125,10 @@ TEST(PathTracer, RoughLobesStrategiesAgree) {
                   {{"type": "triangle", "vertices": [[-1, 2, -1], [1, 2, -1], [1, 2, 1]], "material": "light"}},
                   {{"type": "triangle", "vertices": [[-1, 2, -1], [1, 2, 1], [-1, 2, 1]], "material": "light"}}]}})",
                                                         material, eyeY));
-    const float mis = mean(renderPath(scene, Strategy::kMis).image).x;
+    const float mis = mean(renderPath(scene, Strategy::kMis).image).r;
     EXPECT_GT(mis, 0.05f) << material;
     for (Strategy s : {Strategy::kLightOnly, Strategy::kBsdfOnly})
-      EXPECT_NEAR(mean(renderPath(scene, s).image).x, mis, 0.04f * mis)
+      EXPECT_NEAR(mean(renderPath(scene, s).image).r, mis, 0.04f * mis)
           << material << ", strategy " << int(s);
   }
 }
@@ -146,7 +146,7 @@ TEST(PathTracer, PointLightOnACoatedPlane) {
                  "material": {"diffuse": 0.5, "coat": {"ior": 1.5}}}]})");
   const float f0 = 0.04f;
   const float expected = 0.5f * std::numbers::inv_pi_v<float> * (1 - f0) * (1 - f0) * 3 / 4;
-  for (const Rgb& p : renderPath(scene).image.pixels) EXPECT_NEAR(p.x, expected, 2e-3f * expected);
+  for (const Rgb& p : renderPath(scene).image.pixels) EXPECT_NEAR(p.r, expected, 2e-3f * expected);
 }
 
 // Tiny very bright lights and grazing angles: noisy, but never NaN or infinite.

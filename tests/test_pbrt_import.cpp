@@ -75,7 +75,7 @@ TEST(PbrtImport, TheImageShowsWhatPbrtShows) {
   const Image img = render(scene);
   float left = 0, right = 0;
   for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 16; ++x) (x < 8 ? left : right) += img.at(x, y).x;
+    for (int x = 0; x < 16; ++x) (x < 8 ? left : right) += img.at(x, y).r;
   EXPECT_GT(right, 10 * left + 1);
 }
 
@@ -151,7 +151,7 @@ TEST(PbrtImport, AreaLightsEmitOnThePbrtSide) {
         Shape "trianglemesh" "point3 P" [ -1 1 -1  -1 1 1  1 1 1  1 1 -1 ]
             "integer indices" [ 0 1 2  0 2 3 ]
       AttributeEnd)");
-    return render(scene).at(2, 2).x;
+    return render(scene).at(2, 2).r;
   };
   EXPECT_EQ(seenFromBelow(""), 0);
   EXPECT_NEAR(seenFromBelow("ReverseOrientation"), 1, 1e-6f);
@@ -230,8 +230,8 @@ TEST(PbrtImport, BitterliCornellBoxHasTheRedWallOnTheLeft) {
   const Image img = test::renderWith(s, PathIntegrator(s), 2).image;
   Rgb left{0.0f}, right{0.0f};  // the outermost columns, middle rows: the side walls
   for (int y = 12; y < 20; ++y) left += img.at(0, y), right += img.at(31, y);
-  EXPECT_GT(left.x, 2 * left.y);    // red
-  EXPECT_GT(right.y, 2 * right.x);  // green
+  EXPECT_GT(left.r, 2 * left.g);    // red
+  EXPECT_GT(right.g, 2 * right.r);  // green
 }
 
 }  // namespace

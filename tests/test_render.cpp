@@ -39,7 +39,7 @@ TEST(HitMask, CoversTheSpheresAnalyticDiscWithinOnePercent) {
   int covered = 0;
   for (const Rgb& p : mask.pixels) {
     ASSERT_TRUE(p == Rgb(1, 0, 0) || p == Rgb(0.0f)) << "hit mask pixels are red or black";
-    covered += p.x == 1;
+    covered += p.r == 1;
   }
   const double rho = h * r / std::sqrt(d * d - r * r);
   const double expected = M_PI * rho * rho / (2 * half * 2 * half) * 64 * 64;
@@ -52,8 +52,8 @@ TEST(Aov, DepthIsTheDistanceFromTheEye) {
     "image": {"width": 1, "height": 1},
     "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": {"diffuse": [0.1, 0.2, 0.3]}}]
   })");
-  EXPECT_NEAR(renderAov(scene, Aov::kDepth).at(0, 0).x, 4.0f, 1e-4);
-  EXPECT_NEAR(renderAov(scene, Aov::kNormal).at(0, 0).z, 1.0f, 1e-5);
+  EXPECT_NEAR(renderAov(scene, Aov::kDepth).at(0, 0).r, 4.0f, 1e-4);
+  EXPECT_NEAR(renderAov(scene, Aov::kNormal).at(0, 0).b, 1.0f, 1e-5);
   EXPECT_EQ(renderAov(scene, Aov::kAlbedo).at(0, 0), Rgb(0.1f, 0.2f, 0.3f));
 }
 
@@ -91,7 +91,7 @@ TEST(Render, NonFiniteSamplesNeverReachTheFilm) {
   EXPECT_GT(counts.nonFiniteSamples, 100u);
   for (const Rgb& p : film.resolve().pixels) {
     ASSERT_TRUE(isFinite(p));
-    EXPECT_LE(p.x, 0.5f);
+    EXPECT_LE(p.r, 0.5f);
   }
   EXPECT_EQ(film.totalSamples(), 16u * 16u * 3u);
 }

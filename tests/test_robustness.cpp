@@ -73,7 +73,7 @@ TEST(SelfIntersection, NoAcneOnALitSphereAtAnyScale) {
     for (size_t i = 0; i < colour.pixels.size(); ++i) {
       if (colour.pixels[i] == Rgb(0, 0, 7)) continue;  // background
       ++lit;
-      EXPECT_NEAR(colour.pixels[i].x, std::max(0.0f, n.pixels[i].z), 1e-5f)
+      EXPECT_NEAR(colour.pixels[i].r, std::max(0.0f, n.pixels[i].b), 1e-5f)
           << "pixel " << i << " at scale " << s;
     }
     EXPECT_GT(lit, 500);
@@ -112,7 +112,7 @@ TEST(Instances, RenderLikeTransformedCopies) {
   const Image ia = test::renderWhitted(a).image, ib = test::renderWhitted(b).image;
   EXPECT_LT(differingFraction(ia, ib, 0.02f), 0.005);
   double sum = 0;  // not trivially equal: the balls are there and lit
-  for (const Rgb& p : ia.pixels) sum += p.x;
+  for (const Rgb& p : ia.pixels) sum += p.r;
   EXPECT_GT(sum / double(ia.pixels.size()), 0.15);
 }
 

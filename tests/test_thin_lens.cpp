@@ -50,7 +50,7 @@ float litRadius(const Image& img) {
   float far = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
-      if (img.at(x, y).x > 0)
+      if (img.at(x, y).r > 0)
         far = std::max(far, std::hypot(std::abs(x + 0.5f - img.width / 2.0f) + 0.5f,
                                        std::abs(y + 0.5f - img.height / 2.0f) + 0.5f));
   return far;
@@ -58,7 +58,7 @@ float litRadius(const Image& img) {
 
 double total(const Image& img) {
   double sum = 0;
-  for (const Rgb& p : img.pixels) sum += p.x;
+  for (const Rgb& p : img.pixels) sum += p.r;
   return sum;
 }
 
@@ -107,7 +107,7 @@ TEST(GlossyReflection, RoughMirrorBlursTheReflectionAndKeepsItsLight) {
   };
   auto lit = [](const Image& img) {
     int n = 0;
-    for (const Rgb& p : img.pixels) n += p.x > 0.01f;
+    for (const Rgb& p : img.pixels) n += p.r > 0.01f;
     return n;
   };
   const Image sharp = reflection(0), rough = reflection(0.15f);

@@ -35,9 +35,9 @@ Rgb pixel(const std::string& json, RayCounts* counts = nullptr) {
 }
 
 void expectRgb(const Rgb& got, const Rgb& want, float tol = 1e-5f) {
-  EXPECT_NEAR(got.x, want.x, tol);
-  EXPECT_NEAR(got.y, want.y, tol);
-  EXPECT_NEAR(got.z, want.z, tol);
+  EXPECT_NEAR(got.r, want.r, tol);
+  EXPECT_NEAR(got.g, want.g, tol);
+  EXPECT_NEAR(got.b, want.b, tol);
 }
 
 const char* kRed = R"({"diffuse": [0.8, 0.1, 0.1], "specular": [0.3, 0.3, 0.3], "shininess": 60})";
@@ -172,7 +172,7 @@ TEST(SoftShadows, SphericalAreaLightGivesTheAnalyticIrradiance) {
                  "material": {"diffuse": 0, "emission": 4}}]})");
   double sum = 0;
   const Image img = test::renderWhitted(scene).image;
-  for (const Rgb& p : img.pixels) sum += p.x;
+  for (const Rgb& p : img.pixels) sum += p.r;
   const double expected = 0.5 * std::numbers::pi * 4 * 0.0625;
   EXPECT_NEAR(sum / double(img.pixels.size()), expected, 0.02 * expected);
 }
@@ -192,7 +192,7 @@ TEST(SoftShadows, FurnaceGivesEmissionPlusOneDiffuseBounce) {
                                                         a));
     double sum = 0;
     const Image img = test::renderWhitted(scene).image;
-    for (const Rgb& p : img.pixels) sum += p.x;
+    for (const Rgb& p : img.pixels) sum += p.r;
     const double expected = 0.5 * (1 + std::numbers::pi * a);
     EXPECT_NEAR(sum / double(img.pixels.size()), expected, 0.01 * expected) << "albedo " << a;
   }
@@ -217,7 +217,7 @@ TEST(SoftShadows, AnAreaLightCastsAPenumbra) {
     const Image unshadowed = render("");
     int partial = 0;  // darker than the floor without the ball, but not black
     for (size_t i = 0; i < shadowed.pixels.size(); ++i) {
-      const float v = shadowed.pixels[i].x, lit = unshadowed.pixels[i].x;
+      const float v = shadowed.pixels[i].r, lit = unshadowed.pixels[i].r;
       partial += v > 0.05f * lit && v < 0.9f * lit;
     }
     return partial;
@@ -238,7 +238,7 @@ TEST(SoftShadows, AnAreaLightCastsAPenumbra) {
 TEST(SpotLight, ConeWithASmoothEdge) {
   const SpotLight spot({0, 2, 0}, {0, -1, 0}, Rgb{3.0f}, {1, 0, 0}, 20, 30);
   auto at = [&](float degrees) {  // a point on the floor seen at this angle off the axis
-    return spot.sample({2 * std::tan(degrees * std::numbers::pi_v<float> / 180), 0, 0}).intensity.x;
+    return spot.sample({2 * std::tan(degrees * std::numbers::pi_v<float> / 180), 0, 0}).intensity.r;
   };
   EXPECT_EQ(at(0), 3);
   EXPECT_EQ(at(19), 3);
@@ -255,8 +255,8 @@ TEST(SpotLight, ConeWithASmoothEdge) {
     "lights": [{"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0], "intensity": 1, "angle": 20}],
     "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": {"diffuse": 1}}]})");
   const Image img = test::renderWhitted(scene).image;
-  EXPECT_NEAR(img.at(4, 4).x, 1, 1e-3f);
-  EXPECT_EQ(img.at(0, 0).x, 0);
+  EXPECT_NEAR(img.at(4, 4).r, 1, 1e-3f);
+  EXPECT_EQ(img.at(0, 0).r, 0);
 }
 
 }  // namespace

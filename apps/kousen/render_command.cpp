@@ -36,7 +36,7 @@ Image forDisplay(Image image, std::optional<Aov> aov) {
       if (p != Rgb{0.0f}) p = (p + Rgb{1.0f}) * 0.5f;
   } else if (aov == Aov::kDepth) {
     float far = 0;
-    for (const Rgb& p : image.pixels) far = std::max(far, p.x);
+    for (const Rgb& p : image.pixels) far = std::max(far, p.r);
     if (far > 0)
       for (Rgb& p : image.pixels) p = p / far;
   }

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "kousen/math/rgb.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {

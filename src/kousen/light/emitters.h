@@ -7,6 +7,7 @@
 #include "kousen/accel/aggregate.h"
 #include "kousen/material/material.h"
 #include "kousen/math/guided_cdf.h"
+#include "kousen/math/rgb.h"
 
 namespace kousen {
 

@@ -4,6 +4,7 @@
 
 #include "kousen/image/image.h"
 #include "kousen/math/guided_cdf.h"
+#include "kousen/math/rgb.h"
 #include "kousen/math/transform.h"
 #include "kousen/math/vec.h"
 

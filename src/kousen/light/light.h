@@ -1,5 +1,6 @@
 #pragma once
 
+#include "kousen/math/rgb.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {

@@ -4,6 +4,7 @@
 
 #include "kousen/material/material.h"
 #include "kousen/material/microfacet.h"
+#include "kousen/math/rgb.h"
 #include "kousen/sampling/sampler.h"
 
 namespace kousen {

@@ -6,6 +6,7 @@
 #include "kousen/material/microfacet.h"
 #include "kousen/material/optics.h"
 #include "kousen/material/texture.h"
+#include "kousen/math/rgb.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {
@@ -59,8 +60,8 @@ struct Material {
   // k_r for light arriving at cosine cosI to the normal.
   Rgb reflectAt(float cosI) const {
     if (!conductor) return reflect;
-    return {fresnelConductor(cosI, eta.x, k.x), fresnelConductor(cosI, eta.y, k.y),
-            fresnelConductor(cosI, eta.z, k.z)};
+    return {fresnelConductor(cosI, eta.r, k.r), fresnelConductor(cosI, eta.g, k.g),
+            fresnelConductor(cosI, eta.b, k.b)};
   }
   bool usesUv() const { return texture != nullptr; }  // whether shading reads texture coordinates
   Rgb diffuseAt(const Vec2& uv) const { return texture ? texture->evaluate(uv) : diffuse; }

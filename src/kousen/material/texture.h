@@ -1,6 +1,7 @@
 #pragma once
 
 #include "kousen/image/image.h"
+#include "kousen/math/rgb.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {

@@ -65,8 +65,6 @@ inline Vec3 max(const Vec3& a, const Vec3& b) {
   return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
 }
 inline float maxComponent(const Vec3& a) { return std::max(a.x, std::max(a.y, a.z)); }
-// Rec. 709 luminance of a linear RGB colour: how bright it looks, for choosing by brightness.
-inline float luminance(const Vec3& c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 inline bool isFinite(const Vec3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }
@@ -74,8 +72,5 @@ inline bool isFinite(const Vec3& a) {
 constexpr Vec3 reflect(const Vec3& d, const Vec3& n) { return d - 2.0f * dot(d, n) * n; }
 // n flipped, if needed, into the hemisphere of v.
 constexpr Vec3 faceForward(const Vec3& n, const Vec3& v) { return dot(n, v) < 0 ? -n : n; }
-
-// Colours are linear RGB triples; the same algebra serves both.
-using Rgb = Vec3;
 
 }  // namespace kousen

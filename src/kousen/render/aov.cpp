@@ -26,8 +26,10 @@ Rgb AovIntegrator::li(const Ray& ray, Sampler&, RayCounts& counts) const {
       return Rgb{hit->shapeHit.t * length(ray.d)};
     case Aov::kAlbedo:
       return hit->material()->diffuseAt(hit->surface(ray, true).uv);
-    case Aov::kNormal:
-      return hit->surface(ray, false).ns;
+    case Aov::kNormal: {  // the components of the unit vector, −1 to 1, as they are
+      const Vec3 n = hit->surface(ray, false).ns;
+      return {n.x, n.y, n.z};
+    }
     case Aov::kUv: {
       const Vec2 uv = hit->surface(ray, true).uv;
       return {uv.x, uv.y, 0};

@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 
+#include "kousen/math/rgb.h"
 #include "kousen/render/integrator.h"
 #include "kousen/scene/scene.h"
 

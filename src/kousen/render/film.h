@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "kousen/image/image.h"
+#include "kousen/math/rgb.h"
 
 namespace kousen {
 

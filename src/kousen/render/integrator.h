@@ -2,6 +2,7 @@
 // An integrator owns the light transport: given a camera ray, it returns what the eye sees.
 
 #include "kousen/geometry/ray.h"
+#include "kousen/math/rgb.h"
 #include "kousen/render/ray_counts.h"
 #include "kousen/sampling/sampler.h"
 

@@ -3,6 +3,7 @@
 #include "kousen/light/emitters.h"
 #include "kousen/material/bsdf.h"
 #include "kousen/math/frame.h"
+#include "kousen/math/rgb.h"
 #include "kousen/render/integrator.h"
 #include "kousen/scene/scene.h"
 

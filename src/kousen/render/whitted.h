@@ -1,6 +1,7 @@
 #pragma once
 
 #include "kousen/light/emitters.h"
+#include "kousen/math/rgb.h"
 #include "kousen/render/integrator.h"
 #include "kousen/scene/scene.h"
 

@@ -165,7 +165,8 @@ Vec3 JsonNode::nonZeroVec3() const {
 
 Rgb JsonNode::colour(float hi) const {
   if (value_->is_number()) return Rgb{numberInRange(0, hi)};  // a grey given as one number
-  const Rgb c = vec3();
+  const Vec3 v = vec3();
+  const Rgb c{v.x, v.y, v.z};
   for (size_t i = 0; i < 3; ++i)
     if (!(c[int(i)] >= 0 && c[int(i)] <= hi))
       (*this)[i].fail(hi == kMaxMagnitude

@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "kousen/math/rgb.h"
 #include "kousen/math/vec.h"
 
 namespace kousen {

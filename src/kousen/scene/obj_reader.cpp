@@ -19,7 +19,7 @@ namespace {
 Material fromMtl(const tinyobj::material_t& m, const std::string& file) {
   auto colour = [&](const tinyobj::real_t* c, const char* key) {
     const Rgb v{c[0], c[1], c[2]};
-    if (!isFinite(v) || v.x < 0 || v.y < 0 || v.z < 0)
+    if (!isFinite(v) || v.r < 0 || v.g < 0 || v.b < 0)
       throw InputError(
           fmt::format("{}: material '{}': {} must be three finite numbers ≥ 0", file, m.name, key));
     return v;

@@ -12,6 +12,7 @@
 #include "kousen/light/environment.h"
 #include "kousen/light/light.h"
 #include "kousen/material/material.h"
+#include "kousen/math/rgb.h"
 #include "kousen/sampling/filter.h"
 
 namespace kousen {

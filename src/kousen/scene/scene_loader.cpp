@@ -207,7 +207,7 @@ class Loader {
       if (n.has("reflect")) n["reflect"].fail("a conductor's reflectance comes from eta and k");
       m->conductor = true;
       m->eta = n["eta"].colour(), m->k = n["k"].colour();
-      if (!(std::min({m->eta.x, m->eta.y, m->eta.z}) > 0)) n["eta"].fail("must be > 0");
+      if (!(std::min({m->eta.r, m->eta.g, m->eta.b}) > 0)) n["eta"].fail("must be > 0");
     }
     if (auto v = n.find("coat")) {
       v->allowKeys({"ior", "roughness"});
@@ -306,7 +306,8 @@ class Loader {
     auto attenuation = [&] {
       Vec3 att{1, 0, 0};
       if (auto a = n.find("attenuation")) {
-        att = a->colour();  // three non-negative coefficients
+        const Rgb c = a->colour();  // three non-negative coefficients
+        att = {c.r, c.g, c.b};
         if (!(maxComponent(att) > 0)) a->fail("attenuation coefficients must not all be zero");
       }
       return att;
