@@ -27,7 +27,13 @@ add_library(kousen_core
   kousen/scene/scene.cpp
   kousen/scene/limits.cpp
   kousen/util/error.cpp
+  kousen/util/names.cpp
   kousen/scene/json_node.cpp
+  kousen/scene/description.cpp
+  kousen/scene/json_reader.cpp
+  kousen/scene/json_writer.cpp
+  kousen/scene/validate.cpp
+  kousen/scene/builder.cpp
   kousen/scene/mitsuba_import.cpp
   kousen/scene/spectrum.cpp
   kousen/scene/obj_reader.cpp

@@ -5,9 +5,12 @@
 #include <nlohmann/json.hpp>
 
 #include "exit_status.h"
+#include "kousen/scene/json_reader.h"
+#include "kousen/scene/json_writer.h"
 #include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/pbrt_import.h"
 #include "kousen/scene/scene_loader.h"
+#include "kousen/scene/validate.h"
 #include "kousen/util/atomic_file.h"
 
 namespace kousen {
@@ -17,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Every "file" names a path relative to the scene it came from: re-anchor it at `to`.
-void reanchorFiles(nlohmann::json& j, const fs::path& from, const fs::path& to) {
+void reanchorFiles(nlohmann::ordered_json& j, const fs::path& from, const fs::path& to) {
   if (j.is_object()) {
     for (auto& [key, value] : j.items()) {
       if (key == "file" && value.is_string())
@@ -42,10 +45,13 @@ int runConvert(const ConvertOptions& o) {
     if (format != SceneFormat::kPbrt && format != SceneFormat::kMitsuba)
       throw InputError(o.scene + ": convert reads pbrt-v4 (.pbrt) and Mitsuba 3 (.xml) scenes");
     std::vector<std::string> warnings;
-    nlohmann::json scene =
-        format == SceneFormat::kPbrt ? importPbrt(in, &warnings) : importMitsuba(in, &warnings);
+    const SceneDescription description = readSceneJson(
+        format == SceneFormat::kPbrt ? importPbrt(in, &warnings) : importMitsuba(in, &warnings),
+        importedName(in, format));
+    validate(description, Limits{});
     for (const auto& w : warnings)
       std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
+    nlohmann::ordered_json scene = writeSceneJson(description);
     reanchorFiles(scene, fs::absolute(in).parent_path(), fs::absolute(out).parent_path());
     writeTextAtomically(out, scene.dump(1) + "\n");
     return 0;

@@ -4,31 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <vector>
+#include <cstdint>
 
 #include "kousen/util/error.h"
+#include "kousen/util/names.h"
 
 namespace kousen {
-
-namespace {
-
-size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-}  // namespace
 
 void JsonNode::fail(const std::string& what) const {
   throw InputError(fmt::format("{}: {}: {}", *file_, path_.empty() ? "(top level)" : path_, what));
@@ -59,24 +40,17 @@ void JsonNode::expectObject() const {
   if (!value_->is_object()) fail(fmt::format("expected an object, got {}", typeName()));
 }
 
-void JsonNode::allowKeys(std::initializer_list<std::string_view> keys) const {
+void JsonNode::allowKeys(std::span<const std::string_view> keys) const {
   expectObject();
   for (const auto& [key, unused] : value_->items()) {
     if (std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
-    std::string_view best;
-    size_t bestDistance = std::numeric_limits<size_t>::max();
-    for (std::string_view k : keys) {
-      const size_t d = editDistance(key, k);
-      if (d < bestDistance) bestDistance = d, best = k;
-    }
+    const JsonNode culprit(value_->at(key), childPath(key), *file_);
+    if (const auto guess = closestName(key, keys))
+      culprit.fail(fmt::format("unknown key '{}' (did you mean '{}'?)", key, *guess));
     std::string allowed;
     for (std::string_view k : keys)
       allowed += fmt::format("{}'{}'", allowed.empty() ? "" : ", ", k);
-    if (bestDistance <= 2)
-      JsonNode(value_->at(key), childPath(key), *file_)
-          .fail(fmt::format("unknown key '{}' (did you mean '{}'?)", key, best));
-    JsonNode(value_->at(key), childPath(key), *file_)
-        .fail(fmt::format("unknown key '{}'; allowed here: {}", key, allowed));
+    culprit.fail(fmt::format("unknown key '{}'; allowed here: {}", key, allowed));
   }
 }
 
@@ -120,21 +94,13 @@ float JsonNode::number() const {
   return float(v);
 }
 
-float JsonNode::numberInRange(float lo, float hi, bool loOpen) const {
-  const float v = number();
-  if (loOpen ? !(v > lo) : !(v >= lo))
-    fail(fmt::format("must be {} {}, got {}", loOpen ? ">" : "≥", lo, v));
-  if (!(v <= hi)) fail(fmt::format("must be ≤ {}, got {}", hi, v));
-  return v;
-}
-
-int JsonNode::integer(int lo, int hi) const {
+int64_t JsonNode::integer() const {
   if (!value_->is_number_integer())
     fail(fmt::format("expected an integer, got {}",
                      value_->is_number() ? value_->dump() : typeName()));
-  const auto v = value_->get<int64_t>();
-  if (v < lo || v > hi) fail(fmt::format("must be between {} and {}, got {}", lo, hi, v));
-  return int(v);
+  if (value_->is_number_unsigned() && value_->get<uint64_t>() > uint64_t(INT64_MAX))
+    fail(fmt::format("{} is too large", value_->dump()));
+  return value_->get<int64_t>();
 }
 
 uint64_t JsonNode::unsignedInteger() const {
@@ -143,6 +109,11 @@ uint64_t JsonNode::unsignedInteger() const {
     fail(fmt::format("expected a non-negative integer, got {}",
                      value_->is_number() ? value_->dump() : typeName()));
   return value_->get<uint64_t>();
+}
+
+bool JsonNode::boolean() const {
+  if (!value_->is_boolean()) fail("expected true or false");
+  return value_->get<bool>();
 }
 
 std::string JsonNode::string() const {
@@ -155,24 +126,6 @@ Vec3 JsonNode::vec3() const {
     fail(fmt::format("expected an array of 3 numbers, got {}",
                      value_->is_array() ? fmt::format("{} elements", value_->size()) : typeName()));
   return {(*this)[size_t{0}].number(), (*this)[1].number(), (*this)[2].number()};
-}
-
-Vec3 JsonNode::nonZeroVec3() const {
-  const Vec3 v = vec3();
-  if (!(dot(v, v) > 0)) fail("must not be the zero vector");
-  return v;
-}
-
-Rgb JsonNode::colour(float hi) const {
-  if (value_->is_number()) return Rgb{numberInRange(0, hi)};  // a grey given as one number
-  const Vec3 v = vec3();
-  const Rgb c{v.x, v.y, v.z};
-  for (size_t i = 0; i < 3; ++i)
-    if (!(c[int(i)] >= 0 && c[int(i)] <= hi))
-      (*this)[i].fail(hi == kMaxMagnitude
-                          ? fmt::format("colour components must be ≥ 0, got {}", c[int(i)])
-                          : fmt::format("must be between 0 and {}, got {}", hi, c[int(i)]));
-  return c;
 }
 
 Vec2 JsonNode::vec2() const {

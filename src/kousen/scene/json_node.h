@@ -2,14 +2,14 @@
 // A JSON value that knows where it is (file and JSON path such as `objects[3].radius`), so that
 // every check can fail with a message naming the culprit.
 
-#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
-#include "kousen/math/rgb.h"
 #include "kousen/math/vec.h"
+#include "kousen/scene/limits.h"
 
 namespace kousen {
 
@@ -25,7 +25,7 @@ class JsonNode {
 
   // Objects. Every object reader lists the keys it understands; anything else is a typo.
   void expectObject() const;
-  void allowKeys(std::initializer_list<std::string_view> keys) const;
+  void allowKeys(std::span<const std::string_view> keys) const;
   bool has(std::string_view key) const;
   JsonNode operator[](std::string_view key) const;  // required key
   std::optional<JsonNode> find(std::string_view key) const;
@@ -35,19 +35,14 @@ class JsonNode {
   size_t size() const;
   JsonNode operator[](size_t index) const;
 
-  // Scalars, each checked for type and finiteness.
+  // Scalars, each checked for its type (numbers also for finiteness and for kMaxMagnitude);
+  // ranges are validate()'s.
   float number() const;
-  float numberInRange(float lo, float hi, bool loOpen = false) const;
-  int integer(int lo, int hi) const;
+  int64_t integer() const;
   uint64_t unsignedInteger() const;
+  bool boolean() const;
   std::string string() const;
   Vec3 vec3() const;
-  Vec3 nonZeroVec3() const;
-  // Three numbers in [0, hi] (or one, for a grey).
-  Rgb colour(float hi = kMaxMagnitude) const;
-
-  // Larger numbers are refused: squared in single precision they would overflow.
-  static constexpr float kMaxMagnitude = 1e18f;
   Vec2 vec2() const;
 
  private:

@@ -7,6 +7,9 @@
 
 namespace kousen {
 
+// Larger numbers in a scene are refused: squared in single precision they would overflow.
+inline constexpr float kMaxMagnitude = 1e18f;
+
 // What a render may ask for. The defaults keep a typo ("spp": 1e9) or a hostile scene from
 // running for days or eating the machine; a user who means it raises one with `--limit`.
 struct Limits {

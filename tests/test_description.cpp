@@ -1,0 +1,184 @@
+// The scene description between the readers and the builder: JSON → description → JSON gives
+// every scene back, validate() judges a description whatever filled it, and the name tables
+// suggest what a typo meant.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "kousen/scene/json_reader.h"
+#include "kousen/scene/json_writer.h"
+#include "kousen/scene/validate.h"
+#include "kousen/util/error.h"
+#include "kousen/util/names.h"
+
+namespace kousen {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readText(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Equal as JSON values, numbers compared as the floats the scene holds; "" when equal, else
+// the JSON path of the first difference.
+template <class A, class B>
+std::string difference(const A& a, const B& b, const std::string& path = "") {
+  if (a.is_number() && b.is_number())
+    return float(a.template get<double>()) == float(b.template get<double>()) ? "" : path;
+  if (a.type() != b.type()) return path + " (type)";
+  if (a.is_object()) {
+    if (a.size() != b.size()) return path + " (keys)";
+    for (const auto& [key, value] : a.items()) {
+      if (!b.contains(key)) return path + "." + key + " (missing)";
+      if (auto d = difference(value, b.at(key), path + "." + key); !d.empty()) return d;
+    }
+    return "";
+  }
+  if (a.is_array()) {
+    if (a.size() != b.size()) return path + " (size)";
+    for (size_t i = 0; i < a.size(); ++i)
+      if (auto d = difference(a[i], b[i], path + "[" + std::to_string(i) + "]"); !d.empty())
+        return d;
+    return "";
+  }
+  return a == b ? "" : path;
+}
+
+TEST(Description, JsonRoundTripIsTheIdentityOnEveryScene) {
+  size_t scenes = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(KOUSEN_SOURCE_DIR "/scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    SCOPED_TRACE(entry.path().string());
+    const std::string text = readText(entry.path());
+    const SceneDescription d = readSceneJson(text, entry.path().string());
+    validate(d, Limits{});
+    const auto written = writeSceneJson(d);
+    EXPECT_EQ(difference(nlohmann::json::parse(text), written), "");
+    // What was written reads back to the same description, and so writes the same text.
+    EXPECT_EQ(writeSceneJson(readSceneJson(written.dump(), "written")).dump(), written.dump());
+    ++scenes;
+  }
+  EXPECT_GE(scenes, 15u);
+}
+
+// Every spelling the format allows survives: greys as one number, a filter by name, uniform
+// scales, inline materials, inline meshes, optional keys left out.
+TEST(Description, KeepsEachValueAsWritten) {
+  const std::string text = R"({
+    "camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40},
+    "image": {"width": 8, "height": 6, "filter": "tent"},
+    "render": {"integrator": "path", "seed": 18446744073709551615},
+    "background": 0.25,
+    "materials": {"red": {"diffuse": [0.9, 0.1, 0.1], "emission_sides": "both"}},
+    "meshes": {"quad": {"positions": [0, 0, 0, 1, 0, 0, 1, 1, 0], "indices": [0, 1, 2]}},
+    "objects": [
+      {"type": "sphere", "center": [0, 0, 0], "radius": 0.1, "material": "red"},
+      {"type": "instance", "of": "quad", "transform": [{"scale": 2}, {"rotate": {"axis": [0, 1, 0], "degrees": 30}}]},
+      {"type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0], "material": {"diffuse": 0.5}}
+    ]})";
+  const auto written = writeSceneJson(readSceneJson(text, "inline.json"));
+  EXPECT_EQ(difference(nlohmann::json::parse(text), written), "");
+  EXPECT_EQ(written["background"].dump(), "0.25");
+  EXPECT_EQ(written["image"]["filter"], "tent");
+  EXPECT_EQ(written["objects"][0]["radius"].dump(), "0.1");  // the float's shortest decimal
+  EXPECT_EQ(written["render"]["seed"].get<uint64_t>(), 18446744073709551615u);
+  EXPECT_FALSE(written["camera"].contains("up"));
+}
+
+// validate() needs no JSON: a description filled by any reader is judged by the same checks,
+// and the message names where the reader says the value came from.
+TEST(Description, ValidateNamesTheOriginItIsGiven) {
+  SceneDescription d;
+  d.at = {"scene.pbrt", ""};
+  d.camera.at = {"scene.pbrt", "line 2: LookAt"};
+  d.camera.eye = {0, 0, 5};
+  d.camera.lookAt = Vec3{0, 0, 0};
+  SphereDesc s;
+  s.at = {"scene.pbrt", "line 7: sphere"};
+  s.radius = -2;
+  s.material.at = s.at.child("material");
+  s.material.ref = MaterialDesc{};
+  d.objects.push_back(s);
+  try {
+    validate(d, Limits{});
+    FAIL() << "a negative radius passed";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "scene.pbrt: line 7: sphere.radius: must be > 0, got -2");
+  }
+  std::get<SphereDesc>(d.objects[0]).radius = 2;
+  EXPECT_NO_THROW(validate(d, Limits{}));
+  d.camera.lookAt = d.camera.eye;
+  EXPECT_THROW(validate(d, Limits{}), InputError);
+}
+
+// Limits are validate()'s too: the same message for a setting past one, whatever the source.
+TEST(Description, LimitsAreValidated) {
+  const SceneDescription d = readSceneJson(
+      std::string(R"({"camera": {"eye": [0, 0, 1], "view": [0, 0, -1]}, "image": {"spp": 500},
+                      "objects": []})"),
+      "s.json");
+  Limits limits;
+  EXPECT_NO_THROW(validate(d, limits));
+  limits.spp = 100;
+  try {
+    validate(d, limits);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.json: image.spp: 500 is past the limit of 100"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Names, SuggestATypoOnly) {
+  const std::string_view names[] = {"whitted", "path"};
+  EXPECT_EQ(closestName("pth", names), "path");
+  EXPECT_EQ(closestName("Whited", names), "whitted");
+  EXPECT_EQ(closestName("photon", names), std::nullopt);
+  EXPECT_EQ(closestName("p", names), std::nullopt);  // one letter is not a typo of anything
+  EXPECT_EQ(unknownNameMessage("integrator", "pth", names),
+            "unknown integrator 'pth' (did you mean 'path'?); available: whitted, path");
+  EXPECT_EQ(unknownNameMessage("integrator", "photon", names),
+            "unknown integrator 'photon'; available: whitted, path");
+  EXPECT_EQ(editDistance("kitten", "sitting"), 3u);
+}
+
+// Each enum's table reads and writes the same words, and every scene word has a value.
+TEST(Names, TablesReadWhatTheyWrite) {
+  for (const auto& [name, value] : Names<IntegratorKind>::kAll) {
+    EXPECT_EQ(valueNamed<IntegratorKind>(name), value);
+    EXPECT_EQ(nameOf(value), name);
+  }
+  for (const auto& [name, value] : Names<Metaballs::Kernel>::kAll)
+    EXPECT_EQ(nameOf(*valueNamed<Metaballs::Kernel>(name)), name);
+  EXPECT_EQ(valueNamed<Distribution>("phong"), std::nullopt);
+}
+
+TEST(Names, TyposInScenesGetSuggestions) {
+  auto message = [](const std::string& text) {
+    try {
+      readSceneJson(text, "t.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"camera": {"eye": [0, 0, 1], "view": [0, 0, -1]},
+                        "render": {"integrator": "paht"}, "objects": []})"),
+            "t.json: render.integrator: unknown integrator 'paht' (did you mean 'path'?); "
+            "available: whitted, path");
+  EXPECT_EQ(message(R"({"camera": {"eye": [0, 0, 1], "view": [0, 0, -1]},
+                        "objects": [{"type": "sphear"}]})"),
+            "t.json: objects[0].type: unknown object type 'sphear' (did you mean 'sphere'?); "
+            "available: sphere, plane, triangle, mesh, instance, metaballs");
+}
+
+}  // namespace
+}  // namespace kousen
