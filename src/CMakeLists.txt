@@ -6,6 +6,8 @@ add_library(kousen_core
   kousen/geometry/metaballs.cpp
   kousen/accel/mesh_shape.cpp
   kousen/geometry/instance.cpp
+  kousen/geometry/placement.cpp
+  kousen/geometry/quadrics.cpp
   kousen/geometry/sphere_mesh.cpp
   kousen/math/animated_transform.cpp
   kousen/math/polynomial.cpp

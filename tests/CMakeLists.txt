@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 
 add_executable(kousen_tests
   test_sphere.cpp
+  test_quadrics.cpp
   test_description.cpp
   test_triangle.cpp
   test_plane.cpp

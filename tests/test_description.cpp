@@ -10,6 +10,7 @@
 
 #include "kousen/scene/json_reader.h"
 #include "kousen/scene/json_writer.h"
+#include "kousen/scene/scene_loader.h"
 #include "kousen/scene/validate.h"
 #include "kousen/util/error.h"
 #include "kousen/util/names.h"
@@ -137,6 +138,47 @@ TEST(Description, LimitsAreValidated) {
   }
 }
 
+// The analytic shapes in a scene: placed where their keys say, and refused with the key named
+// when their values contradict each other.
+TEST(Description, CylinderDiskAndBoxBuildWhereTheirKeysSay) {
+  const std::string camera = R"("camera": {"eye": [0, 0, 10], "look_at": [0, 0, 0]}, )";
+  const Scene scene = loadSceneFromText("{" + camera + R"("objects": [
+        {"type": "disk", "center": [0, 0, -3], "normal": [0, 0, 1], "radius": 1,
+         "inner_radius": 0.5, "material": {}},
+        {"type": "cylinder", "p0": [5, 0, -1], "p1": [5, 0, 1], "radius": 0.5, "phi_max": 180,
+         "material": {}},
+        {"type": "box", "min": [-1, -1, 4], "max": [1, 1, 5], "material": {},
+         "transform": [{"translate": [10, 0, 0]}]}]})",
+                                        "shapes.json", ".", nullptr);
+  auto tAlong = [&](const Vec3& o, const Vec3& d) {
+    const auto hit = scene.aggregate->intersect({o, d});
+    return hit ? hit->shapeHit.t : -1.0f;
+  };
+  EXPECT_FLOAT_EQ(tAlong({0.75f, 0, 0}, {0, 0, -1}), 3);  // the disk's ring
+  EXPECT_EQ(tAlong({0.25f, 0, 0}, {0, 0, -1}), -1);       // its hole
+  EXPECT_FLOAT_EQ(tAlong({5, 3, 0}, {0, -1, 0}), 2.5f);   // the cylinder's half at y > 0
+  EXPECT_FLOAT_EQ(tAlong({10, 0, 10}, {0, 0, -1}), 5);    // the moved box's top
+  auto message = [&](const std::string& object) {
+    try {
+      loadSceneFromText("{" + camera + R"("objects": [)" + object + "]}", "bad.json", ".", nullptr);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"type": "disk", "center": [0, 0, 0], "normal": [0, 0, 1], "radius": 1,
+                        "inner_radius": 1, "material": {}})"),
+            "bad.json: objects[0].inner_radius: must be < radius (1), got 1");
+  EXPECT_EQ(message(R"({"type": "cylinder", "p0": [0, 0, 0], "p1": [0, 0, 0], "radius": 1,
+                        "material": {}})"),
+            "bad.json: objects[0].p1: equals p0: the cylinder has no axis");
+  EXPECT_EQ(message(R"({"type": "box", "min": [0, 0, 0], "max": [1, 0, 1], "material": {}})"),
+            "bad.json: objects[0].max: must exceed min on every axis; on y it is 0 ≤ 0");
+  EXPECT_EQ(message(R"({"type": "disk", "center": [0, 0, 0], "normal": [0, 0, 0], "radius": 1,
+                        "material": {}})"),
+            "bad.json: objects[0].normal: must not be the zero vector");
+}
+
 TEST(Names, SuggestATypoOnly) {
   const std::string_view names[] = {"whitted", "path"};
   EXPECT_EQ(closestName("pth", names), "path");
@@ -177,7 +219,7 @@ TEST(Names, TyposInScenesGetSuggestions) {
   EXPECT_EQ(message(R"({"camera": {"eye": [0, 0, 1], "view": [0, 0, -1]},
                         "objects": [{"type": "sphear"}]})"),
             "t.json: objects[0].type: unknown object type 'sphear' (did you mean 'sphere'?); "
-            "available: sphere, plane, triangle, mesh, instance, metaballs");
+            "available: sphere, plane, triangle, mesh, instance, metaballs, cylinder, disk, box");
 }
 
 }  // namespace

@@ -317,6 +317,38 @@ TEST(MitsubaImport, BsdfsMapToKousensMaterials) {
   EXPECT_TRUE(hair);
 }
 
+// Mitsuba's disk, cube and cylinder are analytic shapes placed by to_world, emitting outwards
+// unless flip_normals turns them in.
+TEST(MitsubaImport, DiskCubeAndCylinderStayAnalytic) {
+  const json shapes = importXml(R"(<shape type="disk"/>
+    <shape type="cube"><transform name="to_world"><scale value="2"/></transform></shape>
+    <shape type="cylinder"><point name="p0" value="0, 1, 0"/><point name="p1" value="0, 3, 0"/>
+      <float name="radius" value="0.25"/></shape>)");
+  const json& objects = shapes["objects"];
+  EXPECT_EQ(objects[0]["type"], "disk");
+  EXPECT_EQ(objects[0]["radius"], 1);
+  EXPECT_EQ(objects[1]["type"], "box");
+  EXPECT_EQ(vec(objects[1]["min"]), Vec3{-1});
+  EXPECT_TRUE(objects[1].contains("transform"));
+  EXPECT_EQ(objects[2]["type"], "cylinder");
+  EXPECT_EQ(vec(objects[2]["p1"]), (Vec3{0, 3, 0}));
+  EXPECT_EQ(objects[2]["radius"], 0.25);
+  // A glowing cube in front of the camera: its outside faces the camera.
+  auto centre = [](const std::string& flip) {
+    const json scene = importXml(std::string(kCamera) + R"(
+      <integrator type="path"><integer name="max_depth" value="1"/></integrator>
+      <shape type="cube">)" + flip +
+                                 R"(
+        <bsdf type="diffuse"><rgb name="reflectance" value="0"/></bsdf>
+        <emitter type="area"><rgb name="radiance" value="2"/></emitter>
+      </shape>)");
+    const Scene s = loadSceneFromJson(scene, "imported", scratchDir(), nullptr);
+    return test::renderWith(s, PathIntegrator(s), 1).image.at(8, 4).r;
+  };
+  EXPECT_NEAR(centre(""), 2, 1e-6f);
+  EXPECT_EQ(centre(R"(<boolean name="flip_normals" value="true"/>)"), 0);
+}
+
 TEST(MitsubaImport, ReferencesMayPointForwardAndIntoIncludes) {
   test::writeTemp(kScratch, "part.xml", R"(<scene version="3.0.0">
     <shape type="rectangle"><ref id="later"/><ref id="light"/></shape></scene>)");

@@ -135,27 +135,62 @@ TEST(PbrtImport, MaterialsMapToKousensBsdfs) {
   EXPECT_FALSE(thickness);  // the coat's thickness has no meaning for Kousen's single coat
 }
 
+// The centre of a 4 × 4 image, looking up +y from y = -2, of an emitting `shape` (L = 1) after
+// the light's `attributes`.
+float glowSeenFromBelow(const std::string& attributes, const std::string& shape) {
+  const json scene = importText(R"(LookAt 0 -2 0  0 0 0  0 0 1
+    Camera "perspective" "float fov" [ 20 ]
+    Film "rgb" "integer xresolution" [ 4 ] "integer yresolution" [ 4 ]
+    Sampler "sobol" "integer pixelsamples" [ 1 ]
+    Integrator "path" "integer maxdepth" [ 1 ]
+    WorldBegin
+    AttributeBegin
+      AreaLightSource "diffuse" "rgb L" [ 1 1 1 ] )" +
+                                attributes + "\n" + shape + "\nAttributeEnd");
+  return render(scene).at(2, 2).r;
+}
+
 TEST(PbrtImport, AreaLightsEmitOnThePbrtSide) {
   // A quad at y = 1 whose winding faces +y, seen from below: dark unless ReverseOrientation
   // turns its front down, or it is two-sided.
   auto seenFromBelow = [](const std::string& attributes) {
-    const json scene = importText(R"(LookAt 0 -2 0  0 0 0  0 0 1
-      Camera "perspective" "float fov" [ 20 ]
-      Film "rgb" "integer xresolution" [ 4 ] "integer yresolution" [ 4 ]
-      Sampler "sobol" "integer pixelsamples" [ 1 ]
-      Integrator "path" "integer maxdepth" [ 1 ]
-      WorldBegin
-      AttributeBegin
-        AreaLightSource "diffuse" "rgb L" [ 1 1 1 ] )" +
-                                  attributes + R"(
-        Shape "trianglemesh" "point3 P" [ -1 1 -1  -1 1 1  1 1 1  1 1 -1 ]
-            "integer indices" [ 0 1 2  0 2 3 ]
-      AttributeEnd)");
-    return render(scene).at(2, 2).r;
+    return glowSeenFromBelow(attributes, R"(Shape "trianglemesh"
+        "point3 P" [ -1 1 -1  -1 1 1  1 1 1  1 1 -1 ] "integer indices" [ 0 1 2  0 2 3 ])");
   };
   EXPECT_EQ(seenFromBelow(""), 0);
   EXPECT_NEAR(seenFromBelow("ReverseOrientation"), 1, 1e-6f);
   EXPECT_NEAR(seenFromBelow("\"bool twosided\" true"), 1, 1e-6f);
+}
+
+// Disks and cylinders stay analytic, with every parameter pbrt gives them, and emit on
+// pbrt's side: the object-space +z of a disk (ReverseOrientation turns it over).
+TEST(PbrtImport, QuadricsStayAnalyticAndEmitOnThePbrtSide) {
+  const json shapes = importText(R"(WorldBegin
+    Shape "disk" "float height" [ 0.5 ] "float radius" [ 2 ] "float innerradius" [ 1 ]
+        "float phimax" [ 270 ]
+    Translate 1 0 0
+    Shape "cylinder" "float radius" [ 0.5 ] "float zmin" [ -2 ] "float zmax" [ 3 ])");
+  const json& disk = shapes["objects"][0];
+  EXPECT_EQ(disk["type"], "disk");
+  EXPECT_EQ(vec(disk["center"]), (Vec3{0, 0, 0.5f}));
+  EXPECT_EQ(vec(disk["normal"]), (Vec3{0, 0, 1}));
+  EXPECT_EQ(disk["radius"], 2);
+  EXPECT_EQ(disk["inner_radius"], 1);
+  EXPECT_EQ(disk["phi_max"], 270);
+  EXPECT_FALSE(disk.contains("transform"));
+  const json& cylinder = shapes["objects"][1];
+  EXPECT_EQ(cylinder["type"], "cylinder");
+  EXPECT_EQ(vec(cylinder["p0"]), (Vec3{0, 0, -2}));
+  EXPECT_EQ(vec(cylinder["p1"]), (Vec3{0, 0, 3}));
+  EXPECT_EQ(cylinder["radius"], 0.5);
+  EXPECT_TRUE(cylinder.contains("transform"));
+  // A disk at y = 1 whose +z is turned to -y, towards the camera.
+  auto seenFromBelow = [](const std::string& attributes) {
+    return glowSeenFromBelow(
+        attributes, "Translate 0 1 0\nRotate 90 1 0 0\nShape \"disk\" \"float radius\" [ 5 ]");
+  };
+  EXPECT_NEAR(seenFromBelow(""), 1, 1e-6f);  // +z turned to -y, towards the camera
+  EXPECT_EQ(seenFromBelow("ReverseOrientation"), 0);
 }
 
 TEST(PbrtImport, ObjectInstancesPlaceTheirShapesAgain) {

@@ -25,28 +25,13 @@ Instance::Instance(const Shape& shape, const AnimatedTransform& toWorld)
 }
 
 void Instance::extendBounds(const Transform& toWorld, float pad) {
-  // The box around the transformed corners of the shape's box holds the transformed shape,
-  // once widened by the rounding of the transform (a hit must not fall just outside it).
-  const Bounds3 b = shape_.bounds();
-  for (int corner = 0; corner < 8; ++corner) {
-    Vec3 error;
-    const Vec3 p = toWorld.point(
-        {corner & 1 ? b.hi.x : b.lo.x, corner & 2 ? b.hi.y : b.lo.y, corner & 4 ? b.hi.z : b.lo.z},
-        Vec3{0.0f}, &error);
-    bounds_.extend(p - error * 2 - Vec3{pad});
-    bounds_.extend(p + error * 2 + Vec3{pad});
-  }
+  const Bounds3 b = boundsUnder(toWorld, shape_.bounds(), pad);
+  bounds_.extend(b.lo);
+  bounds_.extend(b.hi);
 }
 
 SurfaceInteraction Instance::surface(const Ray& ray, const ShapeHit& hit, bool uv) const {
-  SurfaceInteraction local = shape_.surface(toLocal(ray), hit, uv);
-  SurfaceInteraction si = local;
-  const Transform toWorld = toWorldAt(ray.time);
-  si.p = toWorld.point(local.p, local.pError, &si.pError);
-  si.ns = normalize(toWorld.normal(local.ns));
-  // A non-uniform scale can turn the two normals apart: keep ns in ng's hemisphere.
-  si.ng = faceForward(normalize(toWorld.normal(local.ng)), si.ns);
-  return si;
+  return surfaceUnder(toWorldAt(ray.time), shape_.surface(toLocal(ray), hit, uv));
 }
 
 }  // namespace kousen

@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "kousen/geometry/placement.h"
 #include "kousen/geometry/shape.h"
 #include "kousen/math/animated_transform.h"
 #include "kousen/math/transform.h"
@@ -29,10 +30,9 @@ class Instance final : public Shape {
  private:
   Transform toWorldAt(float time) const { return motion_ ? motion_->at(time) : toWorld_; }
   Ray toLocal(const Ray& r) const {
-    const Transform toLocal = motion_ ? motion_->at(r.time).inverse() : toLocal_;
-    return {toLocal.point(r.o), toLocal.vector(r.d), r.tMax, r.time};
+    return rayUnder(motion_ ? motion_->at(r.time).inverse() : toLocal_, r);
   }
-  // Extends bounds_ by the shape's box under `toWorld`, widened by its rounding and `pad`.
+  // Extends bounds_ by the shape's box under `toWorld`, widened by `pad`.
   void extendBounds(const Transform& toWorld, float pad);
 
   const Shape& shape_;

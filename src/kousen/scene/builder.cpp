@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <numbers>
 
 #include "kousen/accel/bvh.h"
 #include "kousen/accel/linear.h"
@@ -11,9 +12,11 @@
 #include "kousen/geometry/instance.h"
 #include "kousen/geometry/metaballs.h"
 #include "kousen/geometry/plane.h"
+#include "kousen/geometry/quadrics.h"
 #include "kousen/geometry/sphere.h"
 #include "kousen/geometry/triangle.h"
 #include "kousen/image/image_io.h"
+#include "kousen/math/frame.h"
 #include "kousen/scene/mesh_file.h"
 #include "kousen/util/error.h"
 
@@ -207,6 +210,41 @@ class Builder {
     for (const BallDesc& b : d.balls) balls.push_back({b.center, b.radius, b.strength.value_or(1)});
     add(std::make_unique<Metaballs>(std::move(balls), d.threshold,
                                     d.kernel.value_or(Metaballs::Kernel::kQuartic)),
+        material(d.material));
+  }
+
+  // Object space to the scene: z along `axis` from `origin` (the identity for +z from the
+  // origin), then the user's transform.
+  static Transform placement(const Vec3& origin, const Vec3& axis,
+                             const std::optional<TransformDesc>& user) {
+    const Frame f = Frame::fromZ(normalize(axis));
+    Matrix4 m = Matrix4::identity();
+    for (int r = 0; r < 3; ++r) m.m[r] = {f.s[r], f.t[r], f.n[r], origin[r]};
+    Matrix4 inv;
+    m.inverse(&inv);
+    const Transform t(m, inv);
+    return user ? t.then(makeTransform(*user)) : t;
+  }
+
+  static float radians(std::optional<float> degrees) {
+    return degrees ? *degrees * std::numbers::pi_v<float> / 180 : 2 * std::numbers::pi_v<float>;
+  }
+
+  void object(const CylinderDesc& d) {
+    const Cylinder c{d.radius, 0, length(d.p1 - d.p0), radians(d.phiMax)};
+    add(std::make_unique<Placed<Cylinder>>(c, placement(d.p0, d.p1 - d.p0, d.transform)),
+        material(d.material));
+  }
+
+  void object(const DiskDesc& d) {
+    const Disk disk{0, d.radius, d.innerRadius.value_or(0), radians(d.phiMax)};
+    add(std::make_unique<Placed<Disk>>(disk, placement(d.center, d.normal, d.transform)),
+        material(d.material));
+  }
+
+  void object(const BoxDesc& d) {
+    add(std::make_unique<Placed<Box>>(Box{{d.min, d.max}},
+                                      d.transform ? makeTransform(*d.transform) : Transform()),
         material(d.material));
   }
 

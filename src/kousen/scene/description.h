@@ -422,8 +422,66 @@ struct MetaballsDesc {
   }
 };
 
-using ObjectDesc =
-    std::variant<SphereDesc, PlaneDesc, TriangleDesc, MeshDesc, InstanceDesc, MetaballsDesc>;
+// An open cylinder around the axis from p0 to p1; φ is measured from the x axis of the frame
+// whose z is the axis (for an axis along +z, from +x as in pbrt).
+struct CylinderDesc {
+  static constexpr std::string_view kType = "cylinder";
+  Origin at;
+  Vec3 p0, p1;
+  float radius = 0;
+  std::optional<float> phiMax;  // degrees
+  MaterialRef material;
+  std::optional<TransformDesc> transform;
+  template <class S, class V>
+  static void fields(S& s, V&& v) {
+    v("p0", s.p0);
+    v("p1", s.p1);
+    v("radius", s.radius, kPositive);
+    v("phi_max", s.phiMax, Range{0, 360, true});
+    v("material", s.material);
+    v("transform", s.transform);
+  }
+};
+
+// A disk (an annulus with inner_radius, a sector with phi_max) facing along its normal.
+struct DiskDesc {
+  static constexpr std::string_view kType = "disk";
+  Origin at;
+  Vec3 center, normal;
+  float radius = 0;
+  std::optional<float> innerRadius, phiMax;
+  MaterialRef material;
+  std::optional<TransformDesc> transform;
+  template <class S, class V>
+  static void fields(S& s, V&& v) {
+    v("center", s.center);
+    v("normal", s.normal, NonZero{});
+    v("radius", s.radius, kPositive);
+    v("inner_radius", s.innerRadius, kNonNegative);
+    v("phi_max", s.phiMax, Range{0, 360, true});
+    v("material", s.material);
+    v("transform", s.transform);
+  }
+};
+
+// The box between two corners (Mitsuba's cube: min [-1, -1, -1], max [1, 1, 1]).
+struct BoxDesc {
+  static constexpr std::string_view kType = "box";
+  Origin at;
+  Vec3 min, max;
+  MaterialRef material;
+  std::optional<TransformDesc> transform;
+  template <class S, class V>
+  static void fields(S& s, V&& v) {
+    v("min", s.min);
+    v("max", s.max);
+    v("material", s.material);
+    v("transform", s.transform);
+  }
+};
+
+using ObjectDesc = std::variant<SphereDesc, PlaneDesc, TriangleDesc, MeshDesc, InstanceDesc,
+                                MetaballsDesc, CylinderDesc, DiskDesc, BoxDesc>;
 
 // A list keyed by name, in the order written.
 template <class T>

@@ -166,6 +166,11 @@ class Importer {
     const Node p = property(n, name);
     return p ? attribute(f, p, "value") == "true" : fallback;
   }
+  Vec3 pointProperty(const XmlFile& f, const Node& n, const std::string& name,
+                     const Vec3& fallback) {
+    const Node p = property(n, name);
+    return p ? pointOf(f, p) : fallback;
+  }
   Vec3 pointOf(const XmlFile& f, const Node& p) const {
     if (p.attribute("value")) {
       const auto v = numbersIn(attribute(f, p, "value"));
@@ -729,9 +734,30 @@ class Importer {
       object = json{{"type", "mesh"}, {"file", relative(path)}};
       if (boolProperty(f, n, "face_normals", false))
         warn(f, n, "face_normals: the file's vertex normals are kept");
-    } else if (type == "rectangle" || type == "cube" || type == "disk") {
-      object = json{{"type", "mesh"}};
-      builtinMesh(type, object);
+    } else if (type == "rectangle") {
+      object = json{{"type", "mesh"},
+                    {"positions", {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}},
+                    {"indices", {0, 1, 2, 0, 2, 3}},
+                    {"uvs", {0, 0, 1, 0, 1, 1, 0, 1}}};
+    } else if (type == "disk" || type == "cube" || type == "cylinder") {
+      // Analytic, in their object space (the unit disc facing +z, the cube [−1, 1]³, the
+      // cylinder from p0 to p1), placed by to_world; flip_normals turns the emitting side in.
+      if (type == "disk")
+        object =
+            json{{"type", "disk"}, {"center", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"radius", 1}};
+      else if (type == "cube")
+        object = json{{"type", "box"}, {"min", {-1, -1, -1}}, {"max", {1, 1, 1}}};
+      else
+        object = json{{"type", "cylinder"},
+                      {"p0", vec3Json(pointProperty(f, n, "p0", {0, 0, 0}))},
+                      {"p1", vec3Json(pointProperty(f, n, "p1", {0, 0, 1}))},
+                      {"radius", numberProperty(f, n, "radius", 1)}};
+      if (!m.isIdentity()) object["transform"] = transformJson(m);
+      if (radiance && flip) material["emission_sides"] = "back";
+      object["material"] = material;
+      objects_.push_back(std::move(object));
+      warnUnread(f, n);
+      return;
     } else if (type == "sphere") {
       Vec3 c{0.0f};
       if (const Node q = property(n, "center")) c = pointOf(f, q);
@@ -757,43 +783,6 @@ class Importer {
     object["material"] = material;
     objects_.push_back(std::move(object));
     warnUnread(f, n);
-  }
-
-  // Mitsuba's built-in shapes, before to_world: the square [−1, 1]² and the unit disc in the
-  // z = 0 plane facing +z, the cube [−1, 1]³ facing out.
-  static void builtinMesh(const std::string& type, json& object) {
-    std::vector<float> p;
-    std::vector<uint32_t> idx;
-    if (type == "rectangle") {
-      p = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
-      idx = {0, 1, 2, 0, 2, 3};
-      object["uvs"] = {0, 0, 1, 0, 1, 1, 0, 1};
-    } else if (type == "disk") {
-      constexpr int kSegments = 64;
-      p = {0, 0, 0};
-      for (int k = 0; k < kSegments; ++k) {
-        const float a = 2 * std::numbers::pi_v<float> * float(k) / kSegments;
-        p.insert(p.end(), {std::cos(a), std::sin(a), 0});
-        idx.insert(idx.end(), {0u, uint32_t(1 + k), uint32_t(1 + (k + 1) % kSegments)});
-      }
-    } else {  // cube: each face a square of its own, wound to face out
-      for (int axis = 0; axis < 3; ++axis)
-        for (float side : {-1.0f, 1.0f}) {
-          const uint32_t base = uint32_t(p.size() / 3);
-          const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-          for (auto [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
-            float q[3];
-            q[axis] = side, q[u] = float(a), q[v] = float(b);
-            p.insert(p.end(), {q[0], q[1], q[2]});
-          }
-          if (side > 0)
-            idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-          else
-            idx.insert(idx.end(), {base, base + 2, base + 1, base, base + 3, base + 2});
-        }
-    }
-    object["positions"] = p;
-    object["indices"] = idx;
   }
 
   fs::path root_;

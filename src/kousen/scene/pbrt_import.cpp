@@ -912,20 +912,28 @@ class Importer {
                     {"center", vec3Json(c)},
                     {"radius", r * (sx + sy + sz) / 3},
                     {"material", shapeMaterial(s, s.reverse)}});
-    } else if (type == "disk") {
-      const float r = float(ps.number("radius", 1)), h = float(ps.number("height", 0));
-      if (ps.number("innerradius", 0) > 0) warn(file, line, "disk: 'innerradius' is ignored");
-      if (ps.find("phimax")) warn(file, line, "disk: 'phimax' is ignored");
-      constexpr int kSegments = 64;
-      std::vector<Vec3> p{{0, 0, h}};
-      std::vector<uint32_t> idx;
-      for (int k = 0; k < kSegments; ++k) {
-        const float a = 2 * std::numbers::pi_v<float> * float(k) / kSegments;
-        p.push_back({r * std::cos(a), r * std::sin(a), h});
-        idx.insert(idx.end(), {0u, uint32_t(1 + k), uint32_t(1 + (k + 1) % kSegments)});
+    } else if (type == "disk" || type == "cylinder") {
+      // pbrt's quadrics in their object space (the z axis), placed by the current transform;
+      // ReverseOrientation turns the emitting side inwards.
+      const double r = ps.number("radius", 1), phiMax = ps.number("phimax", 360);
+      json object;
+      if (type == "disk") {
+        const double h = ps.number("height", 0);
+        object = json{{"type", "disk"},
+                      {"center", {0, 0, h}},
+                      {"normal", {0, 0, 1}},
+                      {"radius", r},
+                      {"inner_radius", ps.number("innerradius", 0)}};
+      } else {
+        object = json{{"type", "cylinder"},
+                      {"p0", {0, 0, ps.number("zmin", -1)}},
+                      {"p1", {0, 0, ps.number("zmax", 1)}},
+                      {"radius", r}};
       }
-      warn(file, line, fmt::format("disk: rendered as {} triangles", kSegments));
-      addMesh(p, idx, {}, {}, s, file, line);
+      if (phiMax < 360) object["phi_max"] = phiMax;
+      if (!s.ctm.isIdentity()) object["transform"] = transformJson(s.ctm);
+      object["material"] = shapeMaterial(s, s.reverse);
+      addShape(std::move(object));
     } else {
       warn(file, line, fmt::format("Shape \"{}\" is not supported; left out", type));
       for (const char* quiet : {"radius", "P", "filename", "indices"}) ps.find(quiet);

@@ -237,6 +237,23 @@ class Validator {
               m.threshold));
   }
 
+  void relations(const CylinderDesc& c) {
+    if (c.p0 == c.p1) c.at.child("p1").fail("equals p0: the cylinder has no axis");
+  }
+
+  void relations(const DiskDesc& d) {
+    if (d.innerRadius && !(*d.innerRadius < d.radius))
+      d.at.child("inner_radius")
+          .fail(fmt::format("must be < radius ({}), got {}", d.radius, *d.innerRadius));
+  }
+
+  void relations(const BoxDesc& b) {
+    for (int a = 0; a < 3; ++a)
+      if (!(b.min[a] < b.max[a]))
+        b.at.child("max").fail(fmt::format("must exceed min on every axis; on {} it is {} ≤ {}",
+                                           "xyz"[a], b.max[a], b.min[a]));
+  }
+
   const Limits& limits_;
   std::set<std::string> materials_, meshes_;
 };
