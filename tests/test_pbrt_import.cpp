@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "kousen/render/path.h"
+#include "kousen/scene/json_writer.h"
 #include "kousen/scene/pbrt_import.h"
 #include "kousen/scene/scene_loader.h"
 #include "kousen/util/error.h"
@@ -25,7 +26,7 @@ fs::path scratchDir() { return test::tempDir(kScratch); }
 
 json importText(const std::string& text, std::vector<std::string>* warnings = nullptr,
                 const std::string& name = "scene.pbrt") {
-  return importPbrt(test::writeTemp(kScratch, name, text), warnings);
+  return json(writeSceneJson(importPbrt(test::writeTemp(kScratch, name, text), warnings)));
 }
 
 Vec3 vec(const json& j) { return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()}; }
@@ -221,6 +222,30 @@ TEST(PbrtImport, IncludesResolveBesideTheFileAndCyclesAreRefused) {
   EXPECT_THROW(importText("Include \"loop.pbrt\"\n", nullptr, "loop.pbrt"), InputError);
 }
 
+// What only validate() can judge (ranges, relations) is judged on the description the importer
+// filled, and the message names the pbrt file, the line and the construct.
+TEST(PbrtImport, ValidationNamesThePbrtLine) {
+  auto message = [](const std::string& text) {
+    try {
+      loadSceneFromDescription(importPbrt(test::writeTemp(kScratch, "bad.pbrt", text), nullptr),
+                               scratchDir(), nullptr);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string bad = test::writeTemp(kScratch, "bad.pbrt", "").string();
+  EXPECT_EQ(message("WorldBegin\n\nShape \"sphere\" \"float radius\" [ -1 ]\n"),
+            bad + ":3: sphere.radius: must be > 0, got -1");
+  EXPECT_EQ(
+      message("WorldBegin\nShape \"disk\" \"float radius\" [ 1 ] \"float innerradius\" [ 2 ]\n"),
+      bad + ":2: disk.inner_radius: must be < radius (1), got 2");
+  EXPECT_EQ(
+      message("Sampler \"sobol\" \"integer pixelsamples\" [ 4 ]\nFilm \"rgb\"\n"
+              "  \"integer xresolution\" [ 100000 ]\nWorldBegin\n"),
+      bad + ":2: Film.width: 100000 is past the limit of 32768; " + Limits::hint("resolution"));
+}
+
 TEST(PbrtImport, ErrorsNameTheFileAndLine) {
   auto message = [](const std::string& text) {
     try {
@@ -251,7 +276,7 @@ TEST(PbrtImport, SharedScenesRender) {
     if (entry.path().extension() != ".pbrt") continue;
     ++scenes;
     SCOPED_TRACE(entry.path().string());
-    test::expectRendersLit(importPbrt(entry.path(), nullptr), entry.path());
+    test::expectRendersLit(json(writeSceneJson(importPbrt(entry.path(), nullptr))), entry.path());
   }
   EXPECT_GE(scenes, 4);
 }
@@ -259,7 +284,7 @@ TEST(PbrtImport, SharedScenesRender) {
 TEST(PbrtImport, BitterliCornellBoxHasTheRedWallOnTheLeft) {
   const fs::path file = KOUSEN_SHARED_DIR "/data/bitterli/cornell-box/scene-v4.pbrt";
   if (!fs::is_regular_file(file)) GTEST_SKIP() << "no " << file;
-  json j = importPbrt(file, nullptr);
+  json j = writeSceneJson(importPbrt(file, nullptr));
   j["image"]["width"] = 32, j["image"]["height"] = 32, j["image"]["spp"] = 16;
   const Scene s = loadSceneFromJson(j, file.string(), file.parent_path(), nullptr);
   const Image img = test::renderWith(s, PathIntegrator(s), 2).image;

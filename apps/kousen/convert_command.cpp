@@ -45,9 +45,10 @@ int runConvert(const ConvertOptions& o) {
     if (format != SceneFormat::kPbrt && format != SceneFormat::kMitsuba)
       throw InputError(o.scene + ": convert reads pbrt-v4 (.pbrt) and Mitsuba 3 (.xml) scenes");
     std::vector<std::string> warnings;
-    const SceneDescription description = readSceneJson(
-        format == SceneFormat::kPbrt ? importPbrt(in, &warnings) : importMitsuba(in, &warnings),
-        importedName(in, format));
+    const SceneDescription description =
+        format == SceneFormat::kPbrt
+            ? importPbrt(in, &warnings)
+            : readSceneJson(importMitsuba(in, &warnings), importedName(in, format));
     validate(description, Limits{});
     for (const auto& w : warnings)
       std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());

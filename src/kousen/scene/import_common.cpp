@@ -1,5 +1,7 @@
 #include "kousen/scene/import_common.h"
 
+#include <fmt/format.h>
+
 #include <utility>
 
 namespace kousen {
@@ -15,17 +17,43 @@ json transformJson(const Transform& t) {
   return json::array({json{{"matrix", rows}}});
 }
 
-json importedCamera(const Transform& worldFromCamera, const Vec3& imageRight, double right,
-                    double top) {
-  const Vec3 eye = worldFromCamera.point({0, 0, 0});
+Origin importedOrigin(const std::string& file, int line, const std::string& what) {
+  return {fmt::format("{}:{}", file, line), what};
+}
+
+Colour colourOf(const Vec3& v) { return {{v.x, v.y, v.z}, false}; }
+
+TransformDesc transformSteps(const Transform& t) {
+  return {TransformStep{{}, MatrixStep{t.matrix()}}};
+}
+
+CameraDesc importedCamera(const Transform& worldFromCamera, const Vec3& imageRight, double right,
+                          double top) {
+  CameraDesc c;
+  c.eye = worldFromCamera.point({0, 0, 0});
   const Vec3 y = normalize(worldFromCamera.vector({0, 1, 0})),
              z = normalize(worldFromCamera.vector({0, 0, 1}));
-  json c{{"eye", vec3Json(eye)}, {"view", vec3Json(z)}, {"up", vec3Json(y)}};
-  c["screen"] =
-      json{{"left", -right}, {"right", right}, {"bottom", -top}, {"top", top}, {"distance", 1}};
-  if (dot(cross(z, y), worldFromCamera.vector(imageRight)) < 0)
-    std::swap(c["screen"]["left"], c["screen"]["right"]);
+  c.view = z, c.up = y;
+  ScreenDesc s;
+  s.left = float(-right), s.right = float(right), s.bottom = float(-top), s.top = float(top);
+  s.distance = 1;
+  if (dot(cross(z, y), worldFromCamera.vector(imageRight)) < 0) std::swap(s.left, s.right);
+  c.screen = s;
   return c;
+}
+
+json importedCameraJson(const Transform& worldFromCamera, const Vec3& imageRight, double right,
+                        double top) {
+  const CameraDesc c = importedCamera(worldFromCamera, imageRight, right, top);
+  json j{{"eye", vec3Json(c.eye)}, {"view", vec3Json(*c.view)}, {"up", vec3Json(*c.up)}};
+  // The window's edges as doubles, as the importers computed them before.
+  const bool mirrored = c.screen->left > c.screen->right;
+  j["screen"] = json{{"left", mirrored ? right : -right},
+                     {"right", mirrored ? -right : right},
+                     {"bottom", -top},
+                     {"top", top},
+                     {"distance", 1}};
+  return j;
 }
 
 std::optional<std::pair<Vec3, Vec3>> metalIndex(const std::string& symbol) {

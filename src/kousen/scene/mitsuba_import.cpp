@@ -83,7 +83,7 @@ class Importer {
   json result() {
     for (const auto& [file, node] : pendingShapes_) shape(*file, node);
     pendingShapes_.clear();
-    if (!camera_.is_object()) camera_ = importedCamera(Transform(), {-1, 0, 0}, 1, 1);
+    if (!camera_.is_object()) camera_ = importedCameraJson(Transform(), {-1, 0, 0}, 1, 1);
     json scene{{"camera", camera_},
                {"image", image_},
                {"render", render_},
@@ -486,7 +486,7 @@ class Importer {
            fmt::format("unknown fov_axis '{}'; available: x, y, diagonal, smaller, larger", axis));
     }
     // Mitsuba's image right is the camera's −x (look_at's +x is "left").
-    camera_ = importedCamera(toWorld(f, n), {-1, 0, 0}, right, top);
+    camera_ = importedCameraJson(toWorld(f, n), {-1, 0, 0}, right, top);
     if (type == "thinlens") {
       camera_["aperture"] = numberProperty(f, n, "aperture_radius", 0);
       camera_["focus_distance"] = numberProperty(f, n, "focus_distance", 0);

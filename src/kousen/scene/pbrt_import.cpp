@@ -19,7 +19,6 @@ namespace kousen {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::json;
 
 // ---- Tokens: words (directives, numbers, booleans), "strings", [ and ]; # comments.
 
@@ -226,7 +225,7 @@ float roughnessToAlpha(const Params& ps, const char* type) {
   return float(ps.boolean("remaproughness", true) ? std::sqrt(std::max(0.0, r)) : r);
 }
 
-// ---- The importer: pbrt's graphics state, written out as Kousen JSON.
+// ---- The importer: pbrt's graphics state, written out as a Kousen scene description.
 
 class Importer {
  public:
@@ -246,25 +245,44 @@ class Importer {
     while (i < tokens.size()) directive(tokens, i, file, depth);
   }
 
-  json result() {
-    if (!camera_.is_object()) camera_ = cameraJson(Transform(), Params({}, "Camera", "", nullptr));
-    json scene{{"camera", camera_},
-               {"image", image_},
-               {"render", render_},
-               {"background", vec3Json(background_)},
-               {"objects", objects_}};
-    if (!meshes_.empty()) scene["meshes"] = meshes_;
-    if (!lights_.empty()) scene["lights"] = lights_;
-    if (!environment_.is_null()) scene["environment"] = environment_;
-    return scene;
+  SceneDescription result(const fs::path& file) {
+    SceneDescription d;
+    d.at = {file.string(), ""};
+    if (image_.at.file.empty()) image_.at = d.at.child("image");
+    if (render_.at.file.empty()) render_.at = d.at.child("render");
+    if (!camera_)
+      camera_ = cameraDesc(Transform(), Params({}, "Camera", "", nullptr), d.at.child("camera"));
+    d.camera = *camera_;
+    d.image = image_;
+    d.render = render_;
+    d.background = colourOf(background_);
+    d.objects = std::move(objects_);
+    if (!meshes_.empty()) d.meshes = std::move(meshes_);
+    if (!lights_.empty()) d.lights = std::move(lights_);
+    d.environment = std::move(environment_);
+    return d;
   }
 
  private:
+  struct AreaLight {
+    Colour radiance;
+    bool twoSided = false;
+  };
   struct State {
     Transform ctm;
     bool reverse = false;
-    json material = json{{"diffuse", 0.5}};
-    json areaLight;  // null, or {"L": rgb, "twosided": bool}
+    MaterialDesc material = greyDiffuse();
+    std::optional<AreaLight> areaLight;
+  };
+  static MaterialDesc greyDiffuse() {
+    MaterialDesc m;
+    m.diffuse = Colour{Rgb{0.5f}, true};
+    return m;
+  }
+  // A texture as a material sees it: a constant colour, or one that varies.
+  struct TextureValue {
+    std::optional<Colour> constant;
+    std::optional<TextureDesc> texture;
   };
 
   [[noreturn]] void fail(const fs::path& file, int line, const std::string& what) const {
@@ -427,7 +445,7 @@ class Importer {
       cameraFromWorld_ = s.ctm;
       namedFrames_["camera"] = s.ctm.inverse();
       cameraParams_ = std::make_shared<Params>(ps);  // the film may come later and change it
-      camera_ = cameraJson(s.ctm, ps);
+      camera_ = cameraDesc(s.ctm, ps, importedOrigin(file.string(), d.line, "Camera"));
       ps.warnUnused();
     } else if (name == "Film") {
       needString(t, i, file, name);
@@ -436,20 +454,21 @@ class Importer {
       constexpr int kMax = 1 << 30;
       width_ = ps.integer("xresolution", 1280, 1, kMax);
       height_ = ps.integer("yresolution", 720, 1, kMax);
-      image_["width"] = width_, image_["height"] = height_;
+      image_.at = importedOrigin(file.string(), d.line, "Film");
+      image_.width = width_, image_.height = height_;
       ps.find("filename");  // the output is named on the command line
-      if (camera_.is_object()) camera_ = cameraJson(cameraFromWorld_, *cameraParams_);
+      if (camera_) camera_ = cameraDesc(cameraFromWorld_, *cameraParams_, camera_->at);
       ps.warnUnused();
     } else if (name == "Sampler") {
       needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
-      image_["spp"] = ps.integer("pixelsamples", 16, 1, 1 << 30);
+      image_.spp = ps.integer("pixelsamples", 16, 1, 1 << 30);
       ps.find("seed");
       ps.warnUnused();
     } else if (name == "PixelFilter") {
       const std::string type = needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
-      image_["filter"] = filterJson(type, ps, file, d.line);
+      image_.filter = filterDesc(type, ps, file, d.line);
       ps.warnUnused();
     } else if (name == "Integrator") {
       const std::string type = needString(t, i, file, name);
@@ -460,8 +479,9 @@ class Importer {
       else if (type == "volpath")
         warn(file, d.line,
              "Integrator \"volpath\": participating media are ignored (path tracing)");
-      render_["integrator"] = "path";
-      render_["max_depth"] = ps.integer("maxdepth", 5, 0, 1 << 30);
+      render_.at = importedOrigin(file.string(), d.line, "Integrator");
+      render_.integrator = IntegratorKind::kPath;
+      render_.maxDepth = ps.integer("maxdepth", 5, 0, 1 << 30);
       for (const char* quiet : {"regularize", "lightsampler"}) ps.find(quiet);
       ps.warnUnused();
     } else if (name == "Accelerator" || name == "ColorSpace" || name == "Option") {
@@ -472,12 +492,12 @@ class Importer {
     } else if (name == "MakeNamedMaterial") {
       const std::string material = needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
-      namedMaterials_[material] = materialJson(ps.string("type", ""), ps, file, d.line);
+      namedMaterials_[material] = materialDesc(ps.string("type", ""), ps, file, d.line);
       ps.warnUnused();
     } else if (name == "Material") {
       const std::string type = needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
-      s.material = materialJson(type, ps, file, d.line);
+      s.material = materialDesc(type, ps, file, d.line);
       ps.warnUnused();
     } else if (name == "NamedMaterial") {
       const std::string material = needString(t, i, file, name);
@@ -490,7 +510,7 @@ class Importer {
       const std::string kind = needString(t, i, file, name);
       const std::string type = needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
-      textures_[texture] = textureJson(type, kind, ps, file, d.line);
+      textures_[texture] = textureValue(type, kind, ps, file, d.line);
       ps.warnUnused();
     } else if (name == "AreaLightSource") {
       const std::string type = needString(t, i, file, name);
@@ -499,7 +519,7 @@ class Importer {
         warn(file, d.line,
              fmt::format("AreaLightSource \"{}\" is stood in for by \"diffuse\"", type));
       const Vec3 l = ps.colour("L").value_or(Vec3{1.0f}) * float(ps.number("scale", 1));
-      s.areaLight = json{{"L", vec3Json(l)}, {"twosided", ps.boolean("twosided", false)}};
+      s.areaLight = AreaLight{colourOf(l), ps.boolean("twosided", false)};
       ps.warnUnused();
     } else if (name == "LightSource") {
       const std::string type = needString(t, i, file, name);
@@ -528,10 +548,12 @@ class Importer {
       const auto it = objectParts_.find(object);
       if (it == objectParts_.end())
         fail(file, d.line, fmt::format("no object named \"{}\"", object));
-      for (const json& part : it->second) {
-        if (part.value("type", "") == "mesh") {
-          objects_.push_back(
-              json{{"type", "instance"}, {"of", part["of"]}, {"transform", transformJson(s.ctm)}});
+      for (const ObjectDesc& part : it->second) {
+        if (const auto* mesh = std::get_if<InstanceDesc>(&part)) {
+          InstanceDesc placed = *mesh;
+          placed.at = importedOrigin(file.string(), d.line, "ObjectInstance");
+          placed.transform = transformSteps(s.ctm);
+          objects_.push_back(std::move(placed));
         } else {
           warn(file, d.line, "an instanced sphere is placed without the instance's transform");
           objects_.push_back(part);
@@ -575,35 +597,38 @@ class Importer {
     return {inv, m};  // camera from world
   }
 
-  json cameraJson(const Transform& cameraFromWorld, const Params& ps) {
+  CameraDesc cameraDesc(const Transform& cameraFromWorld, const Params& ps, const Origin& at) {
     // pbrt's fov spans the shorter image side; its image right is the camera's +x (LookAt
     // makes that frame left-handed, so Kousen's window comes out mirrored).
     const double fov = ps.number("fov", 90) * std::numbers::pi / 180;
     const double aspect = double(width_) / height_;
     double top = std::tan(fov / 2), right = top * aspect;
     if (aspect < 1) right = std::tan(fov / 2), top = right / aspect;
-    json c = importedCamera(cameraFromWorld.inverse(), {1, 0, 0}, right, top);
+    CameraDesc c = importedCamera(cameraFromWorld.inverse(), {1, 0, 0}, right, top);
+    c.at = at;
+    c.screen->at = at.child("screen");
     if (auto sw = ps.numbers("screenwindow"); sw.size() == 4) {
       const double scale = std::tan(fov / 2);
-      const bool mirrored = c["screen"]["left"].get<double>() > c["screen"]["right"].get<double>();
-      c["screen"]["left"] = (mirrored ? sw[1] : sw[0]) * scale;
-      c["screen"]["right"] = (mirrored ? sw[0] : sw[1]) * scale;
-      c["screen"]["bottom"] = sw[2] * scale, c["screen"]["top"] = sw[3] * scale;
+      ScreenDesc& w = *c.screen;
+      const bool mirrored = w.left > w.right;
+      w.left = float((mirrored ? sw[1] : sw[0]) * scale);
+      w.right = float((mirrored ? sw[0] : sw[1]) * scale);
+      w.bottom = float(sw[2] * scale), w.top = float(sw[3] * scale);
     }
     if (auto r = ps.number("lensradius", 0); r > 0) {
-      c["aperture"] = r;
-      c["focus_distance"] = ps.number("focaldistance", 1e6);
+      c.aperture = float(r);
+      c.focusDistance = float(ps.number("focaldistance", 1e6));
     }
     ps.find("frameaspectratio");
     return c;
   }
 
-  json filterJson(const std::string& type, const Params& ps, const fs::path& file, int line) {
-    const std::map<std::string, std::pair<std::string, double>> kinds = {
-        {"box", {"box", 0.5}},
-        {"triangle", {"tent", 2}},
-        {"gaussian", {"gaussian", 1.5}},
-        {"mitchell", {"mitchell", 2}}};
+  FilterDesc filterDesc(const std::string& type, const Params& ps, const fs::path& file, int line) {
+    using K = PixelFilter::Kind;
+    const std::map<std::string, std::pair<K, double>> kinds = {{"box", {K::kBox, 0.5}},
+                                                               {"triangle", {K::kTent, 2}},
+                                                               {"gaussian", {K::kGaussian, 1.5}},
+                                                               {"mitchell", {K::kMitchell, 2}}};
     auto it = kinds.find(type);
     if (it == kinds.end()) {
       warn(file, line, fmt::format("PixelFilter \"{}\" is stood in for by \"gaussian\"", type));
@@ -613,87 +638,96 @@ class Importer {
                  ry = ps.number("yradius", it->second.second);
     if (rx != ry) warn(file, line, "PixelFilter: different x and y radii; their mean is used");
     for (const char* quiet : {"sigma", "B", "C", "tau"}) ps.find(quiet);
-    return json{{"type", it->second.first}, {"radius", 0.5 * (rx + ry)}};
+    FilterDesc f;
+    f.at = importedOrigin(file.string(), line, "PixelFilter");
+    f.type = it->second.first;
+    f.radius = float(0.5 * (rx + ry));
+    return f;
   }
 
   // A colour parameter or a texture of one, as the keys of a Kousen material.
-  void colourOrTexture(const Params& ps, const std::string& param, Vec3 fallback, json& m,
+  void colourOrTexture(const Params& ps, const std::string& param, Vec3 fallback, MaterialDesc& m,
                        const fs::path& file, int line) {
     if (auto tex = ps.texture(param)) {
       const auto it = textures_.find(*tex);
       if (it == textures_.end()) fail(file, line, fmt::format("no texture named \"{}\"", *tex));
-      if (it->second.contains("constant"))
-        m["diffuse"] = it->second["constant"];
+      if (it->second.constant)
+        m.diffuse = it->second.constant;
       else
-        m["texture"] = it->second;
+        m.texture = it->second.texture;
       return;
     }
-    m["diffuse"] = vec3Json(ps.colour(param).value_or(fallback));
+    m.diffuse = colourOf(ps.colour(param).value_or(fallback));
   }
 
-  json materialJson(const std::string& type, const Params& ps, const fs::path& file, int line) {
-    json m;
+  MaterialDesc materialDesc(const std::string& type, const Params& ps, const fs::path& file,
+                            int line) {
+    MaterialDesc m;
+    m.at = importedOrigin(file.string(), line, fmt::format("material \"{}\"", type));
     if (ps.find("normalmap")) warn(file, line, "normal maps are not supported; ignored");
     if (ps.find("displacement")) warn(file, line, "displacement is not supported; ignored");
     if (type == "diffuse") {
       colourOrTexture(ps, "reflectance", Vec3{0.5f}, m, file, line);
     } else if (type == "coateddiffuse") {
       colourOrTexture(ps, "reflectance", Vec3{0.5f}, m, file, line);
-      m["coat"] = json{{"ior", ps.number("eta", 1.5)},
-                       {"roughness", roughnessToAlpha(ps, "coateddiffuse")}};
+      m.coat = CoatDesc{m.at.child("coat"), float(ps.number("eta", 1.5)),
+                        roughnessToAlpha(ps, "coateddiffuse")};
       for (const char* quiet : {"thickness", "maxdepth", "nsamples", "g", "albedo"}) ps.find(quiet);
     } else if (type == "conductor") {
-      m["diffuse"] = 0;
+      m.diffuse = Colour{Rgb{0.0f}, true};
       if (auto r = ps.colour("reflectance")) {
-        m["reflect"] = vec3Json(min(*r, Vec3{1.0f}));
+        m.reflect = colourOf(min(*r, Vec3{1.0f}));
       } else {
-        m["eta"] = vec3Json(ps.colour("eta").value_or(Vec3{0.200f, 0.924f, 1.102f}));
-        m["k"] = vec3Json(ps.colour("k").value_or(Vec3{3.912f, 2.452f, 2.142f}));
+        m.eta = colourOf(ps.colour("eta").value_or(Vec3{0.200f, 0.924f, 1.102f}));
+        m.k = colourOf(ps.colour("k").value_or(Vec3{3.912f, 2.452f, 2.142f}));
       }
-      m["roughness"] = std::min(1.0f, roughnessToAlpha(ps, "conductor"));
+      m.roughness = std::min(1.0f, roughnessToAlpha(ps, "conductor"));
     } else if (type == "dielectric" || type == "thindielectric") {
       const Vec3 eta = ps.colour("eta").value_or(Vec3{1.5f});
       if (type == "thindielectric")
         warn(file, line,
              "\"thindielectric\" is stood in for by a dielectric of index 1 (see-through)");
-      m = json{{"diffuse", 0},
-               {"transmit", 1},
-               {"ior", type == "thindielectric" ? 1.0f : eta.y},
-               {"roughness", std::min(1.0f, roughnessToAlpha(ps, "dielectric"))}};
+      m.diffuse = Colour{Rgb{0.0f}, true};
+      m.transmit = Colour{Rgb{1.0f}, true};
+      m.ior = type == "thindielectric" ? 1.0f : eta.y;
+      m.roughness = std::min(1.0f, roughnessToAlpha(ps, "dielectric"));
     } else if (type == "interface" || type.empty() || type == "none") {
-      m = json{{"diffuse", 0}, {"transparency", 1}};
+      m.diffuse = Colour{Rgb{0.0f}, true};
+      m.transparency = Colour{Rgb{1.0f}, true};
     } else if (type == "diffusetransmission") {
       warn(file, line, "\"diffusetransmission\" is stood in for by its diffuse reflection");
       colourOrTexture(ps, "reflectance", Vec3{0.25f}, m, file, line);
       ps.find("transmittance");
     } else {
       warn(file, line, fmt::format("material \"{}\" is stood in for by grey diffuse 0.5", type));
-      m["diffuse"] = 0.5;
+      m.diffuse = Colour{Rgb{0.5f}, true};
       for (const char* quiet : {"materials", "amount", "reflectance", "roughness"}) ps.find(quiet);
     }
     ps.find("type");
     return m;
   }
 
-  json textureJson(const std::string& type, const std::string& kind, const Params& ps,
-                   const fs::path& file, int line) {
+  TextureValue textureValue(const std::string& type, const std::string& kind, const Params& ps,
+                            const fs::path& file, int line) {
+    const TextureValue grey{colourOf(Vec3{0.5f}), std::nullopt};
     if (kind == "float") {
       warn(file, line, "float textures are not supported; materials use their constant values");
       for (const char* quiet :
            {"filename", "value", "tex1", "tex2", "uscale", "vscale", "tex", "scale"})
         ps.find(quiet);
-      return json{{"constant", vec3Json(Vec3{0.5f})}};
+      return grey;
     }
     auto constantOf = [&](const std::string& param, float fallback) {
       if (auto tex = ps.texture(param)) {
         const auto it = textures_.find(*tex);
-        if (it != textures_.end() && it->second.contains("constant")) return it->second["constant"];
+        if (it != textures_.end() && it->second.constant) return *it->second.constant;
         warn(file, line,
              fmt::format("'{}': a texture here is stood in for by {}", param, fallback));
-        return vec3Json(Vec3{fallback});
+        return colourOf(Vec3{fallback});
       }
-      return vec3Json(ps.colour(param).value_or(Vec3{fallback}));
+      return colourOf(ps.colour(param).value_or(Vec3{fallback}));
     };
+    const Origin at = importedOrigin(file.string(), line, fmt::format("texture \"{}\"", type));
     if (type == "imagemap") {
       const std::string name = ps.string("filename", "");
       if (name.empty()) fail(file, line, "imagemap: no \"string filename\"");
@@ -711,29 +745,28 @@ class Importer {
                          readable ? "does not exist" : "is not in a format Kousen reads"));
         for (const char* quiet : {"scale", "invert", "filter", "encoding", "wrap", "maxanisotropy"})
           ps.find(quiet);
-        return json{{"constant", vec3Json(Vec3{0.5f})}};
+        return grey;
       }
       if (ps.number("scale", 1) != 1) warn(file, line, "imagemap: 'scale' is ignored");
       if (ps.boolean("invert", false)) warn(file, line, "imagemap: 'invert' is ignored");
       for (const char* quiet : {"filter", "encoding", "wrap", "maxanisotropy"}) ps.find(quiet);
-      return json{{"type", "image"}, {"file", relative(path)}};
+      return {std::nullopt, ImageTextureDesc{at, relative(path)}};
     }
     if (type == "checkerboard") {
       const double u = ps.number("uscale", 1), v = ps.number("vscale", 1);
       if (u != v) warn(file, line, "checkerboard: different u and v scales; their mean is used");
       if (ps.number("dimension", 2) != 2) warn(file, line, "checkerboard: only 2D is supported");
-      return json{{"type", "checker"},
-                  {"scale", 0.5 * (u + v)},
-                  {"colours", json::array({constantOf("tex1", 1), constantOf("tex2", 0)})}};
+      return {std::nullopt,
+              CheckerDesc{at, float(0.5 * (u + v)),
+                          std::vector<Colour>{constantOf("tex1", 1), constantOf("tex2", 0)}}};
     }
-    if (type == "constant") return json{{"constant", constantOf("value", 1)}};
+    if (type == "constant") return {constantOf("value", 1), std::nullopt};
     if (type == "scale") {
-      const json a = constantOf("tex", 1), b = constantOf("scale", 1);
-      return json{{"constant", json::array({float(a[0]) * float(b[0]), float(a[1]) * float(b[1]),
-                                            float(a[2]) * float(b[2])})}};
+      const Colour a = constantOf("tex", 1), b = constantOf("scale", 1);
+      return {Colour{a.rgb * b.rgb, false}, std::nullopt};
     }
     warn(file, line, fmt::format("texture \"{}\" is stood in for by grey 0.5", type));
-    return json{{"constant", vec3Json(Vec3{0.5f})}};
+    return grey;
   }
 
   void light(const std::string& type, const Params& ps, const State& s, const fs::path& file,
@@ -745,26 +778,23 @@ class Importer {
     };
     if (ps.find("power"))
       warn(file, line, "'power' is not supported; the light keeps its own scale");
+    const Origin at = importedOrigin(file.string(), line, fmt::format("light \"{}\"", type));
+    const Colour inverseSquare = colourOf({0, 0, 1});
     if (type == "point") {
-      lights_.push_back(json{{"type", "point"},
-                             {"position", vec3Json(s.ctm.point(point("from", {})))},
-                             {"intensity", vec3Json(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
-                             {"attenuation", {0, 0, 1}}});
+      lights_.push_back(PointLightDesc{at, s.ctm.point(point("from", {})),
+                                       colourOf(ps.colour("I").value_or(Vec3{1.0f}) * scale),
+                                       inverseSquare});
     } else if (type == "spot") {
       const Vec3 from = point("from", {}), to = point("to", {0, 0, 1});
       const double angle = ps.number("coneangle", 30), delta = ps.number("conedelta", 5);
-      lights_.push_back(json{{"type", "spot"},
-                             {"position", vec3Json(s.ctm.point(from))},
-                             {"direction", vec3Json(s.ctm.vector(to - from))},
-                             {"intensity", vec3Json(ps.colour("I").value_or(Vec3{1.0f}) * scale)},
-                             {"angle", angle},
-                             {"inner_angle", std::max(0.0, angle - delta)},
-                             {"attenuation", {0, 0, 1}}});
+      lights_.push_back(SpotLightDesc{at, s.ctm.point(from), s.ctm.vector(to - from),
+                                      colourOf(ps.colour("I").value_or(Vec3{1.0f}) * scale),
+                                      inverseSquare, float(angle),
+                                      float(std::max(0.0, angle - delta))});
     } else if (type == "distant") {
       const Vec3 from = point("from", {}), to = point("to", {0, 0, 1});
-      lights_.push_back(json{{"type", "directional"},
-                             {"direction", vec3Json(s.ctm.vector(to - from))},
-                             {"intensity", vec3Json(ps.colour("L").value_or(Vec3{1.0f}) * scale)}});
+      lights_.push_back(DirectionalLightDesc{
+          at, s.ctm.vector(to - from), colourOf(ps.colour("L").value_or(Vec3{1.0f}) * scale)});
     } else if (type == "infinite") {
       const std::string name = ps.string("filename", "");
       if (!name.empty()) {  // pbrt-v4's equal-area square map, placed by the CTM
@@ -772,10 +802,8 @@ class Importer {
         std::error_code ec;
         if (!fs::is_regular_file(path, ec))
           fail(file, line, fmt::format("infinite: cannot read '{}'", path.string()));
-        environment_ = json{{"file", relative(path)},
-                            {"scale", scale},
-                            {"mapping", "equal-area"},
-                            {"transform", transformJson(s.ctm)}};
+        environment_ = EnvironmentDesc{at, relative(path), scale, EnvironmentLayout::kEqualArea,
+                                       transformSteps(s.ctm)};
       } else {
         background_ = ps.colour("L").value_or(Vec3{1.0f}) * scale;
       }
@@ -787,27 +815,29 @@ class Importer {
   }
 
   // The material of a shape: the current one, emitting if an area light is active.
-  json shapeMaterial(const State& s, bool backFront) const {
-    json m = s.material;
-    if (!s.areaLight.is_null()) {
-      m["emission"] = s.areaLight["L"];
-      m["emission_sides"] = s.areaLight["twosided"].get<bool>() ? "both"
-                            : backFront                         ? "back"
-                                                                : "front";
+  static MaterialRef shapeMaterial(const State& s, const Origin& shape, bool backFront) {
+    MaterialDesc m = s.material;
+    if (s.areaLight) {
+      using S = Material::Sides;
+      m.emission = s.areaLight->radiance;
+      m.emissionSides = s.areaLight->twoSided ? S::kBoth : backFront ? S::kBack : S::kFront;
     }
-    return m;
+    return {shape.child("material"), std::move(m)};
   }
 
-  void addShape(json object) {
+  // Inside ObjectBegin, a mesh becomes a definition its instances place.
+  void addShape(ObjectDesc object) {
     if (currentObject_) {
       auto& parts = objectParts_[*currentObject_];
-      if (object["type"] == "mesh") {
+      if (auto* mesh = std::get_if<MeshDesc>(&object)) {
         const std::string def = fmt::format("{}#{}", *currentObject_, parts.size());
-        object.erase("type");
-        meshes_[def] = object;
-        parts.push_back(json{{"type", "mesh"}, {"of", def}});
+        InstanceDesc part;
+        part.at = mesh->at;
+        part.of = def;
+        meshes_.emplace_back(def, std::move(*mesh));
+        parts.push_back(std::move(part));
       } else {
-        parts.push_back(object);
+        parts.push_back(std::move(object));
       }
       return;
     }
@@ -824,21 +854,26 @@ class Importer {
     for (uint32_t k : idx)
       if (k >= p.size())
         fail(file, line, fmt::format("index {} is out of range: {} vertices", k, p.size()));
-    json positions = json::array(), normals = json::array();
-    for (const Vec3& v : p) positions.insert(positions.end(), {v.x, v.y, v.z});
-    for (const Vec3& v : n) normals.insert(normals.end(), {v.x, v.y, v.z});
-    json mesh{{"type", "mesh"}, {"positions", positions}, {"indices", idx}};
-    if (!n.empty()) mesh["normals"] = normals;
-    if (!uv.empty()) mesh["uvs"] = uv;
+    auto flat = [](const std::vector<Vec3>& v) {
+      std::vector<float> out;
+      for (const Vec3& x : v) out.insert(out.end(), {x.x, x.y, x.z});
+      return out;
+    };
+    MeshDesc mesh;
+    mesh.at = importedOrigin(file.string(), line, "trianglemesh");
+    mesh.positions = flat(p);
+    mesh.indices = std::vector<uint64_t>(idx.begin(), idx.end());
+    if (!n.empty()) mesh.normals = flat(n);
+    if (!uv.empty()) mesh.uvs = std::vector<float>(uv.begin(), uv.end());
     addShape(placed(std::move(mesh), s));
   }
 
   // A mesh object's transform, orientation and material.
-  json placed(json mesh, const State& s) const {
-    if (!s.ctm.isIdentity()) mesh["transform"] = transformJson(s.ctm);
-    mesh["face_normals"] = true;
-    if (s.reverse) mesh["reverse_winding"] = true;
-    mesh["material"] = shapeMaterial(s, false);
+  static MeshDesc placed(MeshDesc mesh, const State& s) {
+    if (!s.ctm.isIdentity()) mesh.transform = transformSteps(s.ctm);
+    mesh.faceNormals = true;
+    if (s.reverse) mesh.reverseWinding = true;
+    mesh.material = shapeMaterial(s, mesh.at, false);
     return mesh;
   }
 
@@ -898,7 +933,10 @@ class Importer {
       if (!fs::is_regular_file(path, ec))
         fail(file, line, fmt::format("plymesh: cannot read '{}'", path.string()));
       if (ps.find("displacement")) warn(file, line, "plymesh: displacement is ignored");
-      addShape(placed(json{{"type", "mesh"}, {"file", relative(path)}}, s));
+      MeshDesc mesh;
+      mesh.at = importedOrigin(file.string(), line, "plymesh");
+      mesh.file = relative(path);
+      addShape(placed(std::move(mesh), s));
     } else if (type == "sphere") {
       const float r = float(ps.number("radius", 1));
       if (ps.find("zmin") || ps.find("zmax") || ps.find("phimax"))
@@ -908,32 +946,40 @@ class Importer {
                   sz = length(s.ctm.vector({0, 0, 1}));
       if (std::abs(sx - sy) > 1e-4f * sx || std::abs(sx - sz) > 1e-4f * sx)
         warn(file, line, "a non-uniformly scaled sphere is rendered round (mean scale)");
-      addShape(json{{"type", "sphere"},
-                    {"center", vec3Json(c)},
-                    {"radius", r * (sx + sy + sz) / 3},
-                    {"material", shapeMaterial(s, s.reverse)}});
+      SphereDesc sphere;
+      sphere.at = importedOrigin(file.string(), line, "sphere");
+      sphere.center = c;
+      sphere.radius = r * (sx + sy + sz) / 3;
+      sphere.material = shapeMaterial(s, sphere.at, s.reverse);
+      addShape(std::move(sphere));
     } else if (type == "disk" || type == "cylinder") {
       // pbrt's quadrics in their object space (the z axis), placed by the current transform;
       // ReverseOrientation turns the emitting side inwards.
-      const double r = ps.number("radius", 1), phiMax = ps.number("phimax", 360);
-      json object;
+      const float r = float(ps.number("radius", 1)), phiMax = float(ps.number("phimax", 360));
+      const Origin at = importedOrigin(file.string(), line, type);
+      const auto transform =
+          s.ctm.isIdentity() ? std::nullopt : std::optional(transformSteps(s.ctm));
+      const auto phi = phiMax < 360 ? std::optional(phiMax) : std::nullopt;
       if (type == "disk") {
-        const double h = ps.number("height", 0);
-        object = json{{"type", "disk"},
-                      {"center", {0, 0, h}},
-                      {"normal", {0, 0, 1}},
-                      {"radius", r},
-                      {"inner_radius", ps.number("innerradius", 0)}};
+        DiskDesc disk{at,
+                      {0, 0, float(ps.number("height", 0))},
+                      {0, 0, 1},
+                      r,
+                      float(ps.number("innerradius", 0)),
+                      phi,
+                      shapeMaterial(s, at, s.reverse),
+                      transform};
+        addShape(std::move(disk));
       } else {
-        object = json{{"type", "cylinder"},
-                      {"p0", {0, 0, ps.number("zmin", -1)}},
-                      {"p1", {0, 0, ps.number("zmax", 1)}},
-                      {"radius", r}};
+        CylinderDesc cylinder{at,
+                              {0, 0, float(ps.number("zmin", -1))},
+                              {0, 0, float(ps.number("zmax", 1))},
+                              r,
+                              phi,
+                              shapeMaterial(s, at, s.reverse),
+                              transform};
+        addShape(std::move(cylinder));
       }
-      if (phiMax < 360) object["phi_max"] = phiMax;
-      if (!s.ctm.isIdentity()) object["transform"] = transformJson(s.ctm);
-      object["material"] = shapeMaterial(s, s.reverse);
-      addShape(std::move(object));
     } else {
       warn(file, line, fmt::format("Shape \"{}\" is not supported; left out", type));
       for (const char* quiet : {"radius", "P", "filename", "indices"}) ps.find(quiet);
@@ -947,27 +993,32 @@ class Importer {
  private:
   fs::path root_;
   std::vector<std::string>* warnings_;
-  std::map<std::string, std::vector<json>> objectParts_;  // ObjectBegin's shapes
+  std::map<std::string, std::vector<ObjectDesc>> objectParts_;  // ObjectBegin's shapes
   std::vector<State> states_{State{}};
   std::vector<bool> transformOnly_;
-  std::map<std::string, json> namedMaterials_, textures_;
+  std::map<std::string, MaterialDesc> namedMaterials_;
+  std::map<std::string, TextureValue> textures_;
   std::map<std::string, Transform> namedFrames_;
   std::optional<std::string> currentObject_;
   Transform cameraFromWorld_;
   std::shared_ptr<Params> cameraParams_;
   int width_ = 1280, height_ = 720;
-  json camera_, image_ = json{{"width", 1280}, {"height", 720}, {"spp", 16}},
-                render_ = json{{"integrator", "path"}, {"max_depth", 5}};
-  json objects_ = json::array(), lights_ = json::array(), meshes_ = json::object(), environment_;
+  std::optional<CameraDesc> camera_;
+  ImageDesc image_{{}, 1280, 720, 16, std::nullopt};
+  RenderDesc render_{{}, IntegratorKind::kPath, std::nullopt, 5, std::nullopt, std::nullopt};
+  std::vector<ObjectDesc> objects_;
+  std::vector<LightDesc> lights_;
+  Named<MeshDesc> meshes_;
+  std::optional<EnvironmentDesc> environment_;
   Vec3 background_{0.0f};
 };
 
 }  // namespace
 
-json importPbrt(const fs::path& file, std::vector<std::string>* warnings) {
+SceneDescription importPbrt(const fs::path& file, std::vector<std::string>* warnings) {
   Importer importer(file.parent_path(), warnings);
   importer.parseFile(file, 0);
-  return importer.result();
+  return importer.result(file);
 }
 
 }  // namespace kousen

@@ -15,26 +15,22 @@
 
 namespace kousen {
 
-namespace {
-
-Scene build(const SceneDescription& d, const std::filesystem::path& baseDir,
-            std::vector<std::string>* warnings, const Limits& limits) {
+Scene loadSceneFromDescription(const SceneDescription& d, const std::filesystem::path& baseDir,
+                               std::vector<std::string>* warnings, const Limits& limits) {
   validate(d, limits);
   return buildScene(d, baseDir, warnings, limits);
 }
 
-}  // namespace
-
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
                         const Limits& limits) {
-  return build(readSceneJson(text, fileName), baseDir, warnings, limits);
+  return loadSceneFromDescription(readSceneJson(text, fileName), baseDir, warnings, limits);
 }
 
 Scene loadSceneFromJson(const nlohmann::json& json, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
                         const Limits& limits) {
-  return build(readSceneJson(json, fileName), baseDir, warnings, limits);
+  return loadSceneFromDescription(readSceneJson(json, fileName), baseDir, warnings, limits);
 }
 
 SceneFormat sceneFormatNamed(const std::string& name) {
@@ -65,8 +61,8 @@ Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* war
                 const Limits& limits, SceneFormat format) {
   switch (sceneFormatOf(file, format)) {
     case SceneFormat::kPbrt:
-      return loadSceneFromJson(importPbrt(file, warnings), importedName(file, SceneFormat::kPbrt),
-                               file.parent_path(), warnings, limits);
+      return loadSceneFromDescription(importPbrt(file, warnings), file.parent_path(), warnings,
+                                      limits);
     case SceneFormat::kMitsuba:
       return loadSceneFromJson(importMitsuba(file, warnings),
                                importedName(file, SceneFormat::kMitsuba), file.parent_path(),

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "kousen/scene/description.h"
 #include "kousen/scene/limits.h"
 #include "kousen/scene/scene.h"
 
@@ -36,9 +37,14 @@ Scene loadSceneFromText(const std::string& text, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
                         const Limits& limits = {});
 
-// The same from parsed JSON (an imported scene): `fileName` names it in messages.
+// The same from parsed JSON: `fileName` names it in messages.
 Scene loadSceneFromJson(const nlohmann::json& json, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
                         const Limits& limits = {});
+
+// A description filled by any reader: validated, then built.
+Scene loadSceneFromDescription(const SceneDescription& description,
+                               const std::filesystem::path& baseDir,
+                               std::vector<std::string>* warnings, const Limits& limits = {});
 
 }  // namespace kousen
