@@ -11,8 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<std::string> warnings;
   try {
     const auto file = kousen::fuzz::asFile(data, size, ".xml");
-    kousen::loadSceneFromJson(kousen::importMitsuba(file, &warnings), "fuzz.xml",
-                              file.parent_path(), &warnings);
+    kousen::loadSceneFromDescription(kousen::importMitsuba(file, &warnings), file.parent_path(),
+                                     &warnings);
   } catch (const kousen::InputError&) {
   }
   return 0;

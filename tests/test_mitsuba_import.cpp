@@ -21,6 +21,7 @@
 #include "kousen/image/image_io.h"
 #include "kousen/render/aov.h"
 #include "kousen/render/path.h"
+#include "kousen/scene/json_writer.h"
 #include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/scene_loader.h"
 #include "kousen/util/error.h"
@@ -37,9 +38,9 @@ fs::path scratchDir() { return test::tempDir(kScratch); }
 
 json importXml(const std::string& body, std::vector<std::string>* warnings = nullptr,
                const std::string& name = "scene.xml") {
-  return importMitsuba(
+  return json(writeSceneJson(importMitsuba(
       test::writeTemp(kScratch, name, "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n"),
-      warnings);
+      warnings)));
 }
 
 Vec3 vec(const json& j) { return {j[0].get<float>(), j[1].get<float>(), j[2].get<float>()}; }
@@ -104,7 +105,7 @@ TEST(MitsubaImport, MatricesAreRowMajorAndEnvmapsLookAlongMinusZAtTheirLeftEdge)
 TEST(MitsubaImport, TheSpectralCornellBoxHasTheRgbVersionsColours) {
   const fs::path cbox = KOUSEN_SHARED_DIR "/data/mitsuba-data/scenes/cbox/cbox.xml";
   if (!fs::exists(cbox)) GTEST_SKIP() << cbox << " is not there";
-  const json scene = importMitsuba(cbox, nullptr);
+  const json scene = writeSceneJson(importMitsuba(cbox, nullptr));
   const std::pair<const char*, Vec3> walls[] = {
       {"cbox_floor", {0.885809f, 0.698859f, 0.666422f}},
       {"cbox_redwall", {0.570068f, 0.0430135f, 0.0443706f}},
@@ -362,6 +363,21 @@ TEST(MitsubaImport, ReferencesMayPointForwardAndIntoIncludes) {
   EXPECT_EQ(scene["objects"][0]["indices"].size(), 6u);
 }
 
+// What only validate() judges, it judges on the description the importer filled: the message
+// names the XML file, the element's line and the value.
+TEST(MitsubaImport, ValidationNamesTheXmlLine) {
+  const fs::path file = test::writeTemp(kScratch, "bad.xml", R"(<scene version="3.0.0">
+  <shape type="sphere"><float name="radius" value="-2"/></shape>
+</scene>
+)");
+  try {
+    loadSceneFromDescription(importMitsuba(file, nullptr), scratchDir(), nullptr);
+    FAIL() << "a negative radius passed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ":2: <shape>.radius: must be > 0, got -2");
+  }
+}
+
 TEST(MitsubaImport, ErrorsNameTheFileAndLine) {
   auto message = [](const std::string& body) {
     try {
@@ -395,7 +411,8 @@ TEST(MitsubaImport, SharedScenesRender) {
     if (entry.path().extension() != ".xml" || entry.path().parent_path().filename() == "fragments")
       continue;
     SCOPED_TRACE(entry.path().string());
-    test::expectRendersLit(importMitsuba(entry.path(), nullptr), entry.path());
+    test::expectRendersLit(json(writeSceneJson(importMitsuba(entry.path(), nullptr))),
+                           entry.path());
     ++rendered;
   }
   EXPECT_GE(rendered, 5);

@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include "exit_status.h"
-#include "kousen/scene/json_reader.h"
 #include "kousen/scene/json_writer.h"
 #include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/pbrt_import.h"
@@ -46,9 +45,7 @@ int runConvert(const ConvertOptions& o) {
       throw InputError(o.scene + ": convert reads pbrt-v4 (.pbrt) and Mitsuba 3 (.xml) scenes");
     std::vector<std::string> warnings;
     const SceneDescription description =
-        format == SceneFormat::kPbrt
-            ? importPbrt(in, &warnings)
-            : readSceneJson(importMitsuba(in, &warnings), importedName(in, format));
+        format == SceneFormat::kPbrt ? importPbrt(in, &warnings) : importMitsuba(in, &warnings);
     validate(description, Limits{});
     for (const auto& w : warnings)
       std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());

@@ -6,17 +6,6 @@
 
 namespace kousen {
 
-using json = nlohmann::json;
-
-json vec3Json(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
-
-json transformJson(const Transform& t) {
-  json rows = json::array();
-  for (const auto& row : t.matrix().m)
-    rows.push_back(json::array({row[0], row[1], row[2], row[3]}));
-  return json::array({json{{"matrix", rows}}});
-}
-
 Origin importedOrigin(const std::string& file, int line, const std::string& what) {
   return {fmt::format("{}:{}", file, line), what};
 }
@@ -40,20 +29,6 @@ CameraDesc importedCamera(const Transform& worldFromCamera, const Vec3& imageRig
   if (dot(cross(z, y), worldFromCamera.vector(imageRight)) < 0) std::swap(s.left, s.right);
   c.screen = s;
   return c;
-}
-
-json importedCameraJson(const Transform& worldFromCamera, const Vec3& imageRight, double right,
-                        double top) {
-  const CameraDesc c = importedCamera(worldFromCamera, imageRight, right, top);
-  json j{{"eye", vec3Json(c.eye)}, {"view", vec3Json(*c.view)}, {"up", vec3Json(*c.up)}};
-  // The window's edges as doubles, as the importers computed them before.
-  const bool mirrored = c.screen->left > c.screen->right;
-  j["screen"] = json{{"left", mirrored ? right : -right},
-                     {"right", mirrored ? -right : right},
-                     {"bottom", -top},
-                     {"top", top},
-                     {"distance", 1}};
-  return j;
 }
 
 std::optional<std::pair<Vec3, Vec3>> metalIndex(const std::string& symbol) {

@@ -3,7 +3,6 @@
 // transforms and cameras, where a line of an imported file is, and the RGB stand-ins for named
 // spectra.
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -20,19 +19,12 @@ Colour colourOf(const Vec3& v);
 // The transform as one matrix step.
 TransformDesc transformSteps(const Transform& t);
 
-nlohmann::json vec3Json(const Vec3& v);
-// Kousen's transform list: one step, the matrix.
-nlohmann::json transformJson(const Transform& t);
-
 // A Kousen camera for a camera frame placed by `worldFromCamera` (looking down its +z with +y
 // up) whose image right is the camera-space direction `imageRight`, and whose screen window at
 // distance 1 is [−right, right] × [−top, top]. Kousen's image right is view × up: where the
 // frame has it the other way round, the window is written mirrored (left > right).
 CameraDesc importedCamera(const Transform& worldFromCamera, const Vec3& imageRight, double right,
                           double top);
-// The same as Kousen JSON (for the Mitsuba importer, until it fills descriptions too).
-nlohmann::json importedCameraJson(const Transform& worldFromCamera, const Vec3& imageRight,
-                                  double right, double top);
 
 // The complex refractive index (η, k) of a metal by its chemical symbol (Au, Ag, Al, Cu, CuZn),
 // as RGB (about 610, 550 and 465 nm; Mitsuba's RGB tables).

@@ -21,7 +21,6 @@ namespace kousen {
 namespace {
 
 namespace fs = std::filesystem;
-using json = nlohmann::json;
 using Node = pugi::xml_node;
 
 // Refractive indices Mitsuba knows by name (its table, at 589 nm).
@@ -80,21 +79,41 @@ class Importer {
     }
   }
 
-  json result() {
-    for (const auto& [file, node] : pendingShapes_) shape(*file, node);
+  SceneDescription result(const fs::path& file) {
+    for (const auto& [xml, node] : pendingShapes_) shape(*xml, node);
     pendingShapes_.clear();
-    if (!camera_.is_object()) camera_ = importedCameraJson(Transform(), {-1, 0, 0}, 1, 1);
-    json scene{{"camera", camera_},
-               {"image", image_},
-               {"render", render_},
-               {"background", vec3Json(background_)},
-               {"objects", objects_}};
-    if (!lights_.empty()) scene["lights"] = lights_;
-    if (!environment_.is_null()) scene["environment"] = environment_;
-    return scene;
+    SceneDescription d;
+    d.at = {file.string(), ""};
+    if (!camera_) {
+      camera_ = importedCamera(Transform(), {-1, 0, 0}, 1, 1);
+      camera_->at = d.at.child("camera");
+      camera_->screen->at = camera_->at.child("screen");
+    }
+    d.camera = *camera_;
+    if (image_.at.file.empty()) image_.at = d.at.child("image");
+    if (render_.at.file.empty()) render_.at = d.at.child("render");
+    d.image = image_;
+    d.render = render_;
+    d.background = colourOf(background_);
+    d.objects = std::move(objects_);
+    if (!lights_.empty()) d.lights = std::move(lights_);
+    d.environment = std::move(environment_);
+    return d;
   }
 
  private:
+  Origin at(const XmlFile& f, const Node& n) const {
+    return importedOrigin(f.path.string(), f.line(n), fmt::format("<{}>", n.name()));
+  }
+  static MaterialDesc greyDiffuse(const Origin& at) {
+    MaterialDesc m;
+    m.at = at;
+    m.diffuse = Colour{Rgb{0.5f}, true};
+    return m;
+  }
+  static RenderDesc pathTracer(const Origin& at, int maxDepth) {
+    return {at, IntegratorKind::kPath, std::nullopt, maxDepth, std::nullopt, std::nullopt};
+  }
   [[noreturn]] void fail(const XmlFile& f, const Node& n, const std::string& what) const {
     throw InputError(fmt::format("{}:{}: <{}>: {}", f.path.string(), f.line(n), n.name(), what));
   }
@@ -406,7 +425,7 @@ class Importer {
              fmt::format("integrator '{}' without an inner one is stood in for by the path "
                          "tracer: the image is a path-traced one",
                          type));
-        render_ = json{{"integrator", "path"}, {"max_depth", 100}};
+        render_ = pathTracer(at(f, n), 100);
         return;
       }
       for (const Node& c : n.children())
@@ -425,7 +444,7 @@ class Importer {
     }
     // Mitsuba counts the camera ray as a bounce: its max_depth 2 is Kousen's 1 (direct light);
     // −1 (no limit) becomes Kousen's 100, with Russian roulette ending paths long before.
-    render_ = json{{"integrator", "path"}, {"max_depth", depth < 0 ? 100 : std::max(0, depth - 1)}};
+    render_ = pathTracer(at(f, n), depth < 0 ? 100 : std::max(0, depth - 1));
     property(n, "rr_depth"), property(n, "hide_emitters");
     warnUnread(f, n);
   }
@@ -440,14 +459,15 @@ class Importer {
     if (const Node film = n.child("film")) {
       width_ = integerProperty(f, film, "width", 768, 1, 1 << 30);
       height_ = integerProperty(f, film, "height", 576, 1, 1 << 30);
-      image_["width"] = width_, image_["height"] = height_;
-      if (const Node filter = film.child("rfilter")) image_["filter"] = rfilter(f, filter);
+      image_.at = at(f, film);
+      image_.width = width_, image_.height = height_;
+      if (const Node filter = film.child("rfilter")) image_.filter = rfilter(f, filter);
       property(film, "pixel_format"), property(film, "file_format"),
           property(film, "component_format");
       warnUnread(f, film);
     }
     if (const Node sampler = n.child("sampler")) {
-      image_["spp"] = integerProperty(f, sampler, "sample_count", 4, 1, 1 << 30);
+      image_.spp = integerProperty(f, sampler, "sample_count", 4, 1, 1 << 30);
       property(sampler, "seed");
       warnUnread(f, sampler);
     }
@@ -486,10 +506,12 @@ class Importer {
            fmt::format("unknown fov_axis '{}'; available: x, y, diagonal, smaller, larger", axis));
     }
     // Mitsuba's image right is the camera's −x (look_at's +x is "left").
-    camera_ = importedCameraJson(toWorld(f, n), {-1, 0, 0}, right, top);
+    camera_ = importedCamera(toWorld(f, n), {-1, 0, 0}, right, top);
+    camera_->at = at(f, n);
+    camera_->screen->at = camera_->at.child("screen");
     if (type == "thinlens") {
-      camera_["aperture"] = numberProperty(f, n, "aperture_radius", 0);
-      camera_["focus_distance"] = numberProperty(f, n, "focus_distance", 0);
+      camera_->aperture = float(numberProperty(f, n, "aperture_radius", 0));
+      camera_->focusDistance = float(numberProperty(f, n, "focus_distance", 0));
     } else {
       property(n, "focus_distance");
     }
@@ -497,21 +519,22 @@ class Importer {
     warnUnread(f, n);
   }
 
-  json rfilter(const XmlFile& f, const Node& n) {
+  FilterDesc rfilter(const XmlFile& f, const Node& n) {
     const std::string type = attribute(f, n, "type");
-    if (type == "box") return json{{"type", "box"}, {"radius", 0.5}};
+    using K = PixelFilter::Kind;
+    if (type == "box") return {at(f, n), K::kBox, 0.5f, false};
     if (type == "tent")
-      return json{{"type", "tent"}, {"radius", numberProperty(f, n, "radius", 1)}};
+      return {at(f, n), K::kTent, float(numberProperty(f, n, "radius", 1)), false};
     if (type == "gaussian") {
       property(n, "stddev");
-      return "gaussian";
+      return {at(f, n), K::kGaussian, std::nullopt, true};
     }
     if (type != "mitchell")
       warn(f, n,
            fmt::format("filter '{}' is stood in for by 'gaussian': edges and fine detail "
                        "are as soft as a Gaussian filter makes them",
                        type));
-    return type == "mitchell" ? json("mitchell") : json("gaussian");
+    return {at(f, n), type == "mitchell" ? K::kMitchell : K::kGaussian, std::nullopt, true};
   }
 
   double ior(const XmlFile& f, const Node& n, const std::string& name, double fallback) {
@@ -527,10 +550,10 @@ class Importer {
   }
   // The microfacet width of a rough BSDF, and its distribution into `m` (Mitsuba's default is
   // Beckmann: docs/import.md).
-  double alpha(const XmlFile& f, const Node& n, json& m) {
+  float alpha(const XmlFile& f, const Node& n, MaterialDesc& m) {
     const std::string distribution = stringProperty(f, n, "distribution", "beckmann");
     if (distribution == "beckmann")
-      m["distribution"] = "beckmann";
+      m.distribution = Distribution::kBeckmann;
     else if (distribution != "ggx")
       fail(f, n,
            fmt::format("unknown microfacet distribution '{}'; available: beckmann, ggx",
@@ -546,30 +569,31 @@ class Importer {
       a = 0.5 * (au + av);
     }
     property(n, "sample_visible");
-    return std::clamp(a, 0.0, 1.0);
+    return float(std::clamp(a, 0.0, 1.0));
   }
   // A colour property or a texture of one, as Kousen material keys `key` (or `texture`).
   void colourOrTexture(const XmlFile& f, const Node& n, const std::string& name, Vec3 fallback,
-                       json& m) {
+                       MaterialDesc& m) {
     const Node p = property(n, name);
     if (p && std::string(p.name()) == "texture") {
-      m["texture"] = texture(f, p);
+      m.texture = texture(f, p);
       return;
     }
     if (p && std::string(p.name()) == "ref") {
       const auto it = textures_.find(p.attribute("id").as_string());
       if (it == textures_.end())
         fail(f, p, fmt::format("no texture with id '{}'", p.attribute("id").as_string()));
-      m["texture"] = it->second;
+      m.texture = it->second;
       return;
     }
     if (p) read_.erase(p.internal_object());  // colour() marks it again
-    m["diffuse"] = vec3Json(colour(f, n, name).value_or(fallback));
+    m.diffuse = colourOf(colour(f, n, name).value_or(fallback));
   }
 
-  json bsdf(const XmlFile& f, const Node& n) {
+  MaterialDesc bsdf(const XmlFile& f, const Node& n) {
     const std::string type = attribute(f, n, "type");
-    json m;
+    MaterialDesc m;
+    m.at = at(f, n);
     if (type == "twosided") {  // Kousen's surfaces are two-sided already
       const Node inner = n.child("bsdf");
       if (!inner) fail(f, n, "twosided needs a <bsdf> inside");
@@ -578,58 +602,60 @@ class Importer {
     if (type == "diffuse") {
       colourOrTexture(f, n, "reflectance", Vec3{0.5f}, m);
     } else if (type == "conductor" || type == "roughconductor") {
-      m["diffuse"] = 0;
+      m.diffuse = Colour{Rgb{0.0f}, true};
       const std::string material = stringProperty(f, n, "material", "none");
       const auto eta = colour(f, n, "eta"), k = colour(f, n, "k");
       if (eta || k) {
-        m["eta"] = vec3Json(eta.value_or(Vec3{0.0f})), m["k"] = vec3Json(k.value_or(Vec3{1.0f}));
+        m.eta = colourOf(eta.value_or(Vec3{0.0f})), m.k = colourOf(k.value_or(Vec3{1.0f}));
       } else if (material == "none") {
-        m["reflect"] = 1;
+        m.reflect = Colour{Rgb{1.0f}, true};
       } else if (auto index = metalIndex(material)) {
-        m["eta"] = vec3Json(index->first), m["k"] = vec3Json(index->second);
+        m.eta = colourOf(index->first), m.k = colourOf(index->second);
       } else {
         warn(f, n,
              fmt::format("conductor '{}' is not known; stood in for by gold: the metal has "
                          "gold's colour",
                          material));
         const auto gold = *metalIndex("Au");
-        m["eta"] = vec3Json(gold.first), m["k"] = vec3Json(gold.second);
+        m.eta = colourOf(gold.first), m.k = colourOf(gold.second);
       }
-      if (type == "roughconductor") m["roughness"] = alpha(f, n, m);
+      if (type == "roughconductor") m.roughness = alpha(f, n, m);
       property(n, "specular_reflectance");
     } else if (type == "dielectric" || type == "roughdielectric" || type == "thindielectric") {
       const double ratio = ior(f, n, "int_ior", 1.5046) / ior(f, n, "ext_ior", 1.000277);
-      m = json{{"diffuse", 0}, {"transmit", 1}, {"ior", type == "thindielectric" ? 1.0 : ratio}};
+      m.diffuse = Colour{Rgb{0.0f}, true};
+      m.transmit = Colour{Rgb{1.0f}, true};
+      m.ior = float(type == "thindielectric" ? 1.0 : ratio);
       if (type == "thindielectric")
         warn(f, n,
              "thindielectric is stood in for by a see-through dielectric of index 1: the pane "
              "shows no reflections");
-      if (type == "roughdielectric") m["roughness"] = alpha(f, n, m);
+      if (type == "roughdielectric") m.roughness = alpha(f, n, m);
       property(n, "specular_reflectance"), property(n, "specular_transmittance");
     } else if (type == "plastic" || type == "roughplastic") {
       colourOrTexture(f, n, "diffuse_reflectance", Vec3{0.5f}, m);
       const double ratio = ior(f, n, "int_ior", 1.49) / ior(f, n, "ext_ior", 1.000277);
-      m["coat"] = json{{"ior", std::max(1.0, ratio)},
-                       {"roughness", type == "roughplastic" ? alpha(f, n, m) : 0.0}};
+      m.coat = CoatDesc{m.at.child("coat"), float(std::max(1.0, ratio)),
+                        type == "roughplastic" ? alpha(f, n, m) : 0.0f};
       property(n, "nonlinear"), property(n, "specular_reflectance");
     } else {
       warn(f, n,
            fmt::format("BSDF '{}' is stood in for by grey diffuse 0.5: the surface loses "
                        "its colour, gloss and transparency",
                        type));
-      return json{{"diffuse", 0.5}};
+      return greyDiffuse(m.at);
     }
     warnUnread(f, n);
     return m;
   }
 
-  json texture(const XmlFile& f, const Node& n) {
+  TextureDesc texture(const XmlFile& f, const Node& n) {
     const std::string type = attribute(f, n, "type");
     if (type == "bitmap") {
       const fs::path path = resolve(f, n, stringProperty(f, n, "filename", ""));
       property(n, "filter_type"), property(n, "wrap_mode"), property(n, "raw");
       warnUnread(f, n);
-      return json{{"type", "image"}, {"file", relative(path)}};
+      return ImageTextureDesc{at(f, n), relative(path)};
     }
     if (type == "checkerboard") {
       const Vec3 a = colour(f, n, "color0").value_or(Vec3{0.4f}),
@@ -641,15 +667,13 @@ class Importer {
       }
       warnUnread(f, n);
       // Mitsuba's checkerboard alternates every half unit of uv (color0 at the origin).
-      return json{{"type", "checker"},
-                  {"scale", 2 * scale},
-                  {"colours", json::array({vec3Json(a), vec3Json(b)})}};
+      return CheckerDesc{at(f, n), float(2 * scale), std::vector{colourOf(a), colourOf(b)}};
     }
     warn(f, n,
          fmt::format("texture '{}' is stood in for by a checkerboard: the surface shows "
                      "a grey checker pattern instead",
                      type));
-    return json{{"type", "checker"}};
+    return CheckerDesc{at(f, n), std::nullopt, std::nullopt};
   }
 
   Vec3 areaRadiance(const XmlFile& f, const Node& n) {
@@ -661,40 +685,32 @@ class Importer {
   void emitter(const XmlFile& f, const Node& n) {
     const std::string type = attribute(f, n, "type");
     const Transform m = toWorld(f, n);
+    const Colour inverseSquare = colourOf({0, 0, 1});
     if (type == "point") {
       Vec3 p = m.point({0, 0, 0});
       if (const Node q = property(n, "position")) p = pointOf(f, q);
-      lights_.push_back(
-          json{{"type", "point"},
-               {"position", vec3Json(p)},
-               {"intensity", vec3Json(colour(f, n, "intensity").value_or(Vec3{1.0f}))},
-               {"attenuation", {0, 0, 1}}});
+      lights_.push_back(PointLightDesc{
+          at(f, n), p, colourOf(colour(f, n, "intensity").value_or(Vec3{1.0f})), inverseSquare});
     } else if (type == "spot") {
       const double cutoff = numberProperty(f, n, "cutoff_angle", 20);
-      lights_.push_back(
-          json{{"type", "spot"},
-               {"position", vec3Json(m.point({0, 0, 0}))},
-               {"direction", vec3Json(m.vector({0, 0, 1}))},
-               {"intensity", vec3Json(colour(f, n, "intensity").value_or(Vec3{1.0f}))},
-               {"angle", cutoff},
-               {"inner_angle", std::min(cutoff, numberProperty(f, n, "beam_width", cutoff * 0.75))},
-               {"attenuation", {0, 0, 1}}});
+      lights_.push_back(SpotLightDesc{
+          at(f, n), m.point({0, 0, 0}), m.vector({0, 0, 1}),
+          colourOf(colour(f, n, "intensity").value_or(Vec3{1.0f})), inverseSquare, float(cutoff),
+          float(std::min(cutoff, numberProperty(f, n, "beam_width", cutoff * 0.75)))});
     } else if (type == "directional") {
       Vec3 d = m.vector({0, 0, 1});
       if (const Node q = property(n, "direction")) d = pointOf(f, q);
-      lights_.push_back(
-          json{{"type", "directional"},
-               {"direction", vec3Json(d)},
-               {"intensity", vec3Json(colour(f, n, "irradiance").value_or(Vec3{1.0f}))}});
+      lights_.push_back(DirectionalLightDesc{
+          at(f, n), d, colourOf(colour(f, n, "irradiance").value_or(Vec3{1.0f}))});
     } else if (type == "constant") {
       background_ = colour(f, n, "radiance").value_or(Vec3{1.0f});
     } else if (type == "envmap") {
       // Mitsuba's latitude-longitude map looks along −z at its left edge, Kousen's at its
       // centre column: half a turn about y between them.
       const fs::path path = resolve(f, n, stringProperty(f, n, "filename", ""));
-      environment_ = json{{"file", relative(path)},
-                          {"scale", numberProperty(f, n, "scale", 1)},
-                          {"transform", transformJson(Transform::rotate({0, 1, 0}, 180).then(m))}};
+      environment_ =
+          EnvironmentDesc{at(f, n), relative(path), float(numberProperty(f, n, "scale", 1)),
+                          std::nullopt, transformSteps(Transform::rotate({0, 1, 0}, 180).then(m))};
     } else {
       warn(f, n,
            fmt::format("emitter '{}' is not supported; left out: its light is missing", type));
@@ -705,7 +721,8 @@ class Importer {
 
   void shape(const XmlFile& f, const Node& n) {
     const std::string type = attribute(f, n, "type");
-    json material = json{{"diffuse", 0.5}};
+    const Origin where = at(f, n);
+    MaterialDesc material = greyDiffuse(where.child("material"));
     std::optional<Vec3> radiance;
     for (const Node& c : n.children()) {
       const std::string tag = c.name();
@@ -725,51 +742,42 @@ class Importer {
           fail(f, c, fmt::format("no BSDF or area emitter with id '{}'", id));
       }
     }
-    if (radiance) material["emission"] = vec3Json(*radiance), material["emission_sides"] = "front";
     const Transform m = toWorld(f, n);
     const bool flip = boolProperty(f, n, "flip_normals", false);
-    json object;
+    if (radiance) {
+      material.emission = colourOf(*radiance);
+      material.emissionSides = Material::Sides::kFront;
+    }
+    // Analytic shapes emit outwards, or inwards when flipped; meshes by their winding, reversed.
+    MaterialDesc analytic = material;
+    if (radiance && flip) analytic.emissionSides = Material::Sides::kBack;
+    const MaterialRef shapeMaterial{where.child("material"), analytic};
+    const auto transform = m.isIdentity() ? std::nullopt : std::optional(transformSteps(m));
+    MeshDesc mesh;
+    mesh.at = where;
     if (type == "obj" || type == "ply") {
-      const fs::path path = resolve(f, n, stringProperty(f, n, "filename", ""));
-      object = json{{"type", "mesh"}, {"file", relative(path)}};
+      mesh.file = relative(resolve(f, n, stringProperty(f, n, "filename", "")));
       if (boolProperty(f, n, "face_normals", false))
         warn(f, n, "face_normals: the file's vertex normals are kept");
     } else if (type == "rectangle") {
-      object = json{{"type", "mesh"},
-                    {"positions", {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0}},
-                    {"indices", {0, 1, 2, 0, 2, 3}},
-                    {"uvs", {0, 0, 1, 0, 1, 1, 0, 1}}};
-    } else if (type == "disk" || type == "cube" || type == "cylinder") {
-      // Analytic, in their object space (the unit disc facing +z, the cube [−1, 1]³, the
-      // cylinder from p0 to p1), placed by to_world; flip_normals turns the emitting side in.
-      if (type == "disk")
-        object =
-            json{{"type", "disk"}, {"center", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"radius", 1}};
-      else if (type == "cube")
-        object = json{{"type", "box"}, {"min", {-1, -1, -1}}, {"max", {1, 1, 1}}};
-      else
-        object = json{{"type", "cylinder"},
-                      {"p0", vec3Json(pointProperty(f, n, "p0", {0, 0, 0}))},
-                      {"p1", vec3Json(pointProperty(f, n, "p1", {0, 0, 1}))},
-                      {"radius", numberProperty(f, n, "radius", 1)}};
-      if (!m.isIdentity()) object["transform"] = transformJson(m);
-      if (radiance && flip) material["emission_sides"] = "back";
-      object["material"] = material;
-      objects_.push_back(std::move(object));
-      warnUnread(f, n);
-      return;
+      mesh.positions = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+      mesh.indices = {0, 1, 2, 0, 2, 3};
+      mesh.uvs = {0, 0, 1, 0, 1, 1, 0, 1};
+    } else if (type == "disk") {  // the unit disc facing +z
+      objects_.push_back(DiskDesc{
+          where, {0, 0, 0}, {0, 0, 1}, 1, std::nullopt, std::nullopt, shapeMaterial, transform});
+    } else if (type == "cube") {  // [−1, 1]³
+      objects_.push_back(BoxDesc{where, Vec3{-1}, Vec3{1}, shapeMaterial, transform});
+    } else if (type == "cylinder") {
+      objects_.push_back(CylinderDesc{
+          where, pointProperty(f, n, "p0", {0, 0, 0}), pointProperty(f, n, "p1", {0, 0, 1}),
+          float(numberProperty(f, n, "radius", 1)), std::nullopt, shapeMaterial, transform});
     } else if (type == "sphere") {
       Vec3 c{0.0f};
       if (const Node q = property(n, "center")) c = pointOf(f, q);
       const double r = numberProperty(f, n, "radius", 1);
       const float s = length(m.vector({1, 0, 0}));
-      if (radiance && flip) material["emission_sides"] = "back";
-      objects_.push_back(json{{"type", "sphere"},
-                              {"center", vec3Json(m.point(c))},
-                              {"radius", r * s},
-                              {"material", material}});
-      warnUnread(f, n);
-      return;
+      objects_.push_back(SphereDesc{where, m.point(c), std::nullopt, float(r * s), shapeMaterial});
     } else {
       warn(f, n,
            fmt::format("shape '{}' is not supported; left out: it is missing from the "
@@ -777,11 +785,13 @@ class Importer {
                        type));
       return;
     }
-    if (!m.isIdentity()) object["transform"] = transformJson(m);
-    object["face_normals"] = true;
-    if (flip) object["reverse_winding"] = true;
-    object["material"] = material;
-    objects_.push_back(std::move(object));
+    if (mesh.file || mesh.positions) {
+      mesh.transform = transform;
+      mesh.faceNormals = true;
+      if (flip) mesh.reverseWinding = true;
+      mesh.material = MaterialRef{where.child("material"), material};
+      objects_.push_back(std::move(mesh));
+    }
     warnUnread(f, n);
   }
 
@@ -789,25 +799,29 @@ class Importer {
   std::vector<std::string>* warnings_;
   std::vector<std::unique_ptr<XmlFile>> files_;
   std::map<std::string, std::string> defaults_;
-  std::map<std::string, json> bsdfs_, textures_;
+  std::map<std::string, MaterialDesc> bsdfs_;
+  std::map<std::string, TextureDesc> textures_;
   std::map<std::string, Vec3> areaEmitters_;
   std::vector<std::pair<const XmlFile*, Node>> pendingShapes_;
   std::vector<fs::path> searchPaths_;
   std::set<const void*> read_;  // property elements some reader looked at
 
   int width_ = 768, height_ = 576;
-  json camera_, image_ = json{{"width", 768}, {"height", 576}, {"spp", 4}},
-                render_ = json{{"integrator", "path"}, {"max_depth", 100}};
-  json objects_ = json::array(), lights_ = json::array(), environment_;
+  std::optional<CameraDesc> camera_;
+  ImageDesc image_{{}, 768, 576, 4, std::nullopt};
+  RenderDesc render_ = pathTracer({}, 100);
+  std::vector<ObjectDesc> objects_;
+  std::vector<LightDesc> lights_;
+  std::optional<EnvironmentDesc> environment_;
   Vec3 background_{0.0f};
 };
 
 }  // namespace
 
-json importMitsuba(const fs::path& file, std::vector<std::string>* warnings) {
+SceneDescription importMitsuba(const fs::path& file, std::vector<std::string>* warnings) {
   Importer importer(file.parent_path(), warnings);
   importer.parseFile(file, 0);
-  return importer.result();
+  return importer.result(file);
 }
 
 }  // namespace kousen

@@ -42,11 +42,6 @@ SceneFormat sceneFormatNamed(const std::string& name) {
       fmt::format("unknown scene format '{}'; available: auto, kousen, pbrt, mitsuba", name));
 }
 
-std::string importedName(const std::filesystem::path& file, SceneFormat format) {
-  return file.string() +
-         (format == SceneFormat::kPbrt ? " (imported from pbrt)" : " (imported from Mitsuba)");
-}
-
 SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat requested) {
   if (requested != SceneFormat::kAuto) return requested;
   std::string ext = file.extension().string();
@@ -64,9 +59,8 @@ Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* war
       return loadSceneFromDescription(importPbrt(file, warnings), file.parent_path(), warnings,
                                       limits);
     case SceneFormat::kMitsuba:
-      return loadSceneFromJson(importMitsuba(file, warnings),
-                               importedName(file, SceneFormat::kMitsuba), file.parent_path(),
-                               warnings, limits);
+      return loadSceneFromDescription(importMitsuba(file, warnings), file.parent_path(), warnings,
+                                      limits);
     default:
       break;
   }

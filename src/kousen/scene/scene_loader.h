@@ -26,9 +26,6 @@ SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat request
 // "auto", "kousen", "pbrt" or "mitsuba" (the --format option); InputError for anything else.
 SceneFormat sceneFormatNamed(const std::string& name);
 
-// How messages name an imported scene: "scene.pbrt (imported from pbrt)".
-std::string importedName(const std::filesystem::path& file, SceneFormat format);
-
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
                 const Limits& limits = {}, SceneFormat format = SceneFormat::kAuto);
 
