@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <vector>
 
 #include "kousen/util/error.h"
+#include "kousen/util/names.h"
 
 namespace kousen {
 
@@ -31,9 +33,10 @@ void Limits::set(std::string_view assignment) {
     *e.value = int(v);
     return;
   }
-  throw InputError(
-      fmt::format("--limit {}: unknown limit '{}'; available: resolution, spp, depth, ray-tree",
-                  assignment, name));
+  std::vector<std::string_view> names;
+  for (const Entry& e : entries) names.push_back(e.name);
+  throw InputError(fmt::format("--limit {}: {}", assignment,
+                               unknownNameMessage("limit", name, names)));
 }
 
 std::string Limits::hint(std::string_view name) {

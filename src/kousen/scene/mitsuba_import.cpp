@@ -551,13 +551,13 @@ class Importer {
   // The microfacet width of a rough BSDF, and its distribution into `m` (Mitsuba's default is
   // Beckmann: docs/import.md).
   float alpha(const XmlFile& f, const Node& n, MaterialDesc& m) {
+    // Mitsuba's names for the distributions are Kousen's.
     const std::string distribution = stringProperty(f, n, "distribution", "beckmann");
-    if (distribution == "beckmann")
-      m.distribution = Distribution::kBeckmann;
-    else if (distribution != "ggx")
+    const auto d = valueNamed<Distribution>(distribution);
+    if (!d)
       fail(f, n,
-           fmt::format("unknown microfacet distribution '{}'; available: beckmann, ggx",
-                       distribution));
+           unknownNameMessage("microfacet distribution", distribution, namesOf<Distribution>()));
+    if (*d == Distribution::kBeckmann) m.distribution = *d;
     const Node u = property(n, "alpha_u");
     double a = numberProperty(f, n, "alpha", 0.1);
     if (u) {

@@ -34,12 +34,8 @@ Scene loadSceneFromJson(const nlohmann::json& json, const std::string& fileName,
 }
 
 SceneFormat sceneFormatNamed(const std::string& name) {
-  if (name == "auto") return SceneFormat::kAuto;
-  if (name == "kousen") return SceneFormat::kKousen;
-  if (name == "pbrt") return SceneFormat::kPbrt;
-  if (name == "mitsuba") return SceneFormat::kMitsuba;
-  throw InputError(
-      fmt::format("unknown scene format '{}'; available: auto, kousen, pbrt, mitsuba", name));
+  if (const auto format = valueNamed<SceneFormat>(name)) return *format;
+  throw InputError(unknownNameMessage(Names<SceneFormat>::kWhat, name, namesOf<SceneFormat>()));
 }
 
 SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat requested) {

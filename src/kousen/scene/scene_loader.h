@@ -22,6 +22,15 @@ namespace kousen {
 // and scene/mitsuba_import.h; kAuto goes by the extension (.pbrt: pbrt, .xml: Mitsuba, anything
 // else: Kousen).
 enum class SceneFormat { kAuto, kKousen, kPbrt, kMitsuba };
+template <>
+struct Names<SceneFormat> {
+  static constexpr std::string_view kWhat = "scene format";
+  static constexpr std::array<std::pair<std::string_view, SceneFormat>, 4> kAll{
+      {{"auto", SceneFormat::kAuto},
+       {"kousen", SceneFormat::kKousen},
+       {"pbrt", SceneFormat::kPbrt},
+       {"mitsuba", SceneFormat::kMitsuba}}};
+};
 SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat requested);
 // "auto", "kousen", "pbrt" or "mitsuba" (the --format option); InputError for anything else.
 SceneFormat sceneFormatNamed(const std::string& name);
