@@ -346,6 +346,30 @@ TEST(Signals, InterruptSavesTheSamplesSoFarAndResumeFinishesBitForBit) {
   EXPECT_NE(old.err.find("another version of Kousen"), std::string::npos) << old.err;
 }
 
+// A checkpoint belongs to the scene's files as they were: after an edit of a mesh the scene
+// names (not of the scene file), resuming is refused; with the files unchanged it is allowed.
+TEST(Checkpoints, EveryFileTheSceneReadIsPartOfTheFingerprint) {
+  const fs::path dir = temp("kousen-fingerprint");
+  fs::create_directories(dir);
+  const fs::path mesh = dir / "tri.obj", scene = dir / "scene.json", ckpt = dir / "c.ckpt",
+                 out = dir / "out.pfm";
+  auto writeMesh = [&](float z) {
+    std::ofstream(mesh) << "v -1 -1 " << z << "\nv 1 -1 " << z << "\nv 0 1 " << z << "\nf 1 2 3\n";
+  };
+  writeMesh(0);
+  std::ofstream(scene) << R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]},
+    "lights": [{"type": "point", "position": [0, 0, 5], "intensity": 10}],
+    "objects": [{"type": "mesh", "file": "tri.obj", "material": {}}]})";
+  const std::string render =
+      "render " + scene.string() + " --width 8 --height 8 --spp 2 -q -o " + out.string();
+  ASSERT_EQ(kousen(render + " --checkpoint " + ckpt.string()).status, 0);
+  EXPECT_EQ(kousen(render + " --resume " + ckpt.string()).status, 0) << "unchanged files";
+  writeMesh(0.5f);
+  const CliRun edited = kousen(render + " --resume " + ckpt.string());
+  EXPECT_EQ(edited.status, 2);
+  EXPECT_NE(edited.err.find("another scene or other settings"), std::string::npos) << edited.err;
+}
+
 TEST(Signals, TermStopsLikeIntAndASecondInterruptQuitsAtOnce) {
   const fs::path out = temp("kousen-sig-term.pfm");
   EXPECT_EQ(

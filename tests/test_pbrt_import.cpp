@@ -220,6 +220,13 @@ TEST(PbrtImport, IncludesResolveBesideTheFileAndCyclesAreRefused) {
   const json scene = importText("WorldBegin\nInclude \"part.pbrt\"\n");
   EXPECT_EQ(scene["objects"][0]["radius"], 2);
   EXPECT_THROW(importText("Include \"loop.pbrt\"\n", nullptr, "loop.pbrt"), InputError);
+  // Both files are sources of the scene (its checkpoints' fingerprint hashes them).
+  const fs::path main =
+      test::writeTemp(kScratch, "main.pbrt", "WorldBegin\nInclude \"part.pbrt\"\n");
+  const std::vector<fs::path> sources = importPbrt(main, nullptr).sources;
+  ASSERT_EQ(sources.size(), 2u);
+  EXPECT_EQ(sources[0], main);
+  EXPECT_EQ(sources[1].filename(), "part.pbrt");
 }
 
 // What only validate() can judge (ranges, relations) is judged on the description the importer

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -43,13 +44,29 @@ Image forDisplay(Image image, std::optional<Aov> aov) {
   return image;
 }
 
-// Everything that changes the image: a checkpoint resumes only the render it was made by.
-uint64_t fingerprint(const RenderOptions& o, const Scene& scene, const std::optional<Aov>& aov) {
-  std::ifstream in(o.scene, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
+// Everything that changes the image: a checkpoint resumes only the render it was made by. Each
+// file the scene read counts (the scene file, its includes, meshes, textures), so a mesh edited
+// between two runs is another scene.
+uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov) {
   uint64_t h = 0x6b6f7573656eull;  // "kousen"
-  for (unsigned char c : text.str()) h = hashCombine(h, c);
+  std::vector<char> buffer(1 << 16);
+  for (const auto& file : scene.inputFiles) {
+    std::ifstream in(file, std::ios::binary);
+    uint64_t bytes = 0;
+    while (in) {
+      in.read(buffer.data(), std::streamsize(buffer.size()));
+      const size_t n = size_t(in.gcount());
+      size_t i = 0;
+      for (; i + 8 <= n; i += 8) {
+        uint64_t word;
+        std::memcpy(&word, &buffer[i], 8);
+        h = hashCombine(h, word);
+      }
+      for (; i < n; ++i) h = hashCombine(h, uint8_t(buffer[i]));
+      bytes += n;
+    }
+    h = hashCombine(h, bytes);
+  }
   const RenderSettings& s = scene.settings;
   for (uint64_t v : {uint64_t(s.width), uint64_t(s.height), uint64_t(s.spp), s.seed,
                      uint64_t(s.maxDepth), uint64_t(aov ? int(*aov) + 1 : 0)})
@@ -157,10 +174,11 @@ int runRender(const RenderOptions& o) {
           "than the memory limit of {} MiB (--max-memory; the default is half the physical memory)",
           o.scene, s.width, s.height, filmBytes >> 20, scene.geometryBytesEstimate >> 20,
           budget >> 20));
-    const uint64_t print = fingerprint(o, scene, aov);
+    const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
+    // Reading every input again costs time only renders that checkpoint need spend.
+    const uint64_t print = checkpointPath.empty() ? 0 : fingerprint(scene, aov);
     Film film = o.resume.empty() ? Film(s.width, s.height)
                                  : readCheckpoint(o.resume, print, s.width, s.height);
-    const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
     auto lastSave = std::chrono::steady_clock::now(), lastPreview = lastSave;
     const bool eightBit = format == ImageFormat::kPng;
     auto writeOutput = [&](Image image) {

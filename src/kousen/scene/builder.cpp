@@ -38,6 +38,7 @@ class Builder {
   }
 
   void build(const SceneDescription& d) {
+    scene_.inputFiles = d.sources;
     camera(d.camera);
     if (d.image) image(*d.image);
     if (d.render) render(*d.render);
@@ -105,6 +106,7 @@ class Builder {
 
   Image readImageAt(const std::string& file, const Origin& at) {
     try {
+      scene_.inputFiles.push_back(baseDir_ / file);
       return kousen::readImage(baseDir_ / file);
     } catch (const InputError& e) {
       at.child("file").fail(e.what());
@@ -314,6 +316,7 @@ class Builder {
         where.fail(e.what());
       }
     }
+    scene_.inputFiles.insert(scene_.inputFiles.end(), obj.files.begin(), obj.files.end());
     if (d.transform) obj.mesh->apply(makeTransform(*d.transform));
     TriangleMesh& mesh = *obj.mesh;
     auto swapWinding = [&](size_t t) {

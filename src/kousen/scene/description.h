@@ -9,6 +9,7 @@
 // keys (`at.child("radius")`), name the user's file and the place in it.
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -489,6 +490,9 @@ using Named = std::vector<std::pair<std::string, T>>;
 
 struct SceneDescription {
   Origin at;
+  // The files the reader read: the scene file and what it includes (not a key: the JSON
+  // reader and writer do not see it).
+  std::vector<std::filesystem::path> sources;
   CameraDesc camera;
   std::optional<ImageDesc> image;
   std::optional<RenderDesc> render;

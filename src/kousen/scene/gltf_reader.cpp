@@ -21,10 +21,15 @@ bool fileExists(const std::string& path, void*) {
   return std::filesystem::exists(path, ec);  // readWholeFile says why a device is refused
 }
 std::string expandPath(const std::string& path, void*) { return path; }
-// `limit` (the user data) points to the most bytes a buffer or image file may have: a small
-// .gltf must not make us read a 20 GB file it names.
+// The user data of the file callbacks: the most bytes a buffer or image file may have (a small
+// .gltf must not make us read a 20 GB file it names), and the list of the files read.
+struct FileAccess {
+  uint64_t limit;
+  std::vector<std::filesystem::path>* files;
+};
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                   void* limit) {
+                   void* access) {
+  const FileAccess& a = *static_cast<const FileAccess*>(access);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     *err = fmt::format("'{}' is not a regular file", path);
@@ -36,7 +41,7 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
     *err = fmt::format("cannot read '{}': {}", path, std::strerror(errno));
     return false;
   }
-  if (size > *static_cast<const uint64_t*>(limit)) {
+  if (size > a.limit) {
     *err = fmt::format("'{}' has {} MiB, more than the memory limit allows", path, size >> 20);
     return false;
   }
@@ -45,6 +50,7 @@ bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std:
     *err = fmt::format("cannot read '{}'", path);
     return false;
   }
+  a.files->push_back(path);
   return true;
 }
 bool refuseWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
@@ -264,8 +270,10 @@ MeshFile readGltf(const std::filesystem::path& path, uint64_t maxBytes) {
   const std::string name = path.string();
   checkReadableFile(path, "mesh");
 
+  std::vector<std::filesystem::path> files;
+  FileAccess access{maxBytes, &files};
   tinygltf::TinyGLTF loader;
-  loader.SetFsCallbacks({&fileExists, &expandPath, &readWholeFile, &refuseWrite, &maxBytes});
+  loader.SetFsCallbacks({&fileExists, &expandPath, &readWholeFile, &refuseWrite, &access});
   loader.SetImageLoader(&skipImage, nullptr);
   tinygltf::Model model;
   std::string err, warn;
@@ -280,6 +288,7 @@ MeshFile readGltf(const std::filesystem::path& path, uint64_t maxBytes) {
     r.fail("requires the extension {}, which Kousen does not support", e);
 
   MeshFile out;
+  out.files = std::move(files);
   if (!warn.empty()) out.warnings.push_back(fmt::format("{}: {}", name, firstLine(warn)));
   for (size_t i = 0; i < model.materials.size(); ++i)
     out.materials.push_back(fromGltf(model.materials[i], r, int(i)));

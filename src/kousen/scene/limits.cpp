@@ -35,8 +35,8 @@ void Limits::set(std::string_view assignment) {
   }
   std::vector<std::string_view> names;
   for (const Entry& e : entries) names.push_back(e.name);
-  throw InputError(fmt::format("--limit {}: {}", assignment,
-                               unknownNameMessage("limit", name, names)));
+  throw InputError(
+      fmt::format("--limit {}: {}", assignment, unknownNameMessage("limit", name, names)));
 }
 
 std::string Limits::hint(std::string_view name) {

@@ -37,6 +37,7 @@ void append(MeshFile& all, MeshFile&& part) {
   for (int m : part.triangleMaterial) all.triangleMaterial.push_back(m < 0 ? m : m + materialBase);
   all.materials.insert(all.materials.end(), part.materials.begin(), part.materials.end());
   all.warnings.insert(all.warnings.end(), part.warnings.begin(), part.warnings.end());
+  all.files.insert(all.files.end(), part.files.begin(), part.files.end());
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ struct MeshFile {
   std::vector<Material> materials;    // from the file (OBJ's MTL), if any
   std::vector<int> triangleMaterial;  // index into `materials`, or -1 where the file names none
   std::vector<std::string> warnings;
+  std::vector<std::filesystem::path> files;  // every file read: the mesh's, its MTL, its buffers
 };
 
 // By extension: .obj (with its MTL), .ply (ascii or binary), .gltf/.glb; a folder: every .obj,

@@ -54,6 +54,7 @@ class Importer {
     if (depth > 32)
       throw InputError(fmt::format("{}: includes nest deeper than 32 (a cycle?)", path.string()));
     checkReadableFile(path, "Mitsuba scene");
+    sources_.push_back(path);
     auto file = std::make_unique<XmlFile>();
     file->path = path;
     std::ifstream in(path, std::ios::binary);
@@ -95,6 +96,7 @@ class Importer {
     d.image = image_;
     d.render = render_;
     d.background = colourOf(background_);
+    d.sources = std::move(sources_);
     d.objects = std::move(objects_);
     if (!lights_.empty()) d.lights = std::move(lights_);
     d.environment = std::move(environment_);
@@ -253,6 +255,7 @@ class Importer {
   Vec3 spectrumFile(const XmlFile& f, const Node& p) {
     const fs::path path = resolve(f, p, attribute(f, p, "filename"));
     checkReadableFile(path, "spectrum");
+    sources_.push_back(path);
     std::ifstream in(path);
     std::vector<std::pair<double, double>> samples;
     int number = 0;
@@ -814,6 +817,7 @@ class Importer {
   std::vector<LightDesc> lights_;
   std::optional<EnvironmentDesc> environment_;
   Vec3 background_{0.0f};
+  std::vector<fs::path> sources_;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <unordered_map>
 
 #include "kousen/util/error.h"
@@ -46,12 +47,19 @@ std::string firstLine(const std::string& s) {
 
 // tinyobjloader reads what it cannot parse as 0 ("nan", "1e999", "x") and indices through
 // atoi, whose overflow is undefined: either would be a silently wrong mesh. So every number of
-// the vertex and face lines is checked first, with the line it is on.
-void checkNumbers(const std::filesystem::path& path) {
+// the vertex and face lines is checked first, with the line it is on. The same pass collects
+// the material libraries the file names (for the list of files a scene read).
+std::vector<std::string> checkNumbers(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
+  std::vector<std::string> libraries;
   for (size_t number = 1; std::getline(in, line); ++number) {
     const std::string_view l(line);
+    if (l.starts_with("mtllib ")) {
+      std::istringstream names(line.substr(7));
+      for (std::string name; names >> name;) libraries.push_back(name);
+      continue;
+    }
     const bool vertex =
         l.starts_with("v ") || l.starts_with("vn ") || l.starts_with("vt ") || l.starts_with("v\t");
     const bool face = l.starts_with("f ") || l.starts_with("f\t");
@@ -85,6 +93,7 @@ void checkNumbers(const std::filesystem::path& path) {
       i = end;
     }
   }
+  return libraries;
 }
 
 }  // namespace
@@ -92,7 +101,7 @@ void checkNumbers(const std::filesystem::path& path) {
 MeshFile readObj(const std::filesystem::path& path) {
   const std::string name = path.string();
   checkReadableFile(path, "mesh");
-  checkNumbers(path);
+  const std::vector<std::string> libraries = checkNumbers(path);
 
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;  // we fan polygons ourselves, after checking every index
@@ -103,6 +112,12 @@ MeshFile readObj(const std::filesystem::path& path) {
 
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   MeshFile out;
+  out.files.push_back(path);
+  for (const std::string& library : libraries) {
+    std::error_code ec;
+    const std::filesystem::path mtl = path.parent_path() / library;  // tinyobj looks there
+    if (std::filesystem::is_regular_file(mtl, ec)) out.files.push_back(mtl);
+  }
   if (!reader.Warning().empty())
     out.warnings.push_back(fmt::format("{}: {}", name, firstLine(reader.Warning())));
   for (const auto& m : reader.GetMaterials()) out.materials.push_back(fromMtl(m, name));

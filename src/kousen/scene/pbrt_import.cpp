@@ -236,6 +236,7 @@ class Importer {
     if (depth > 32)
       throw InputError(fmt::format("{}: includes nest deeper than 32 (a cycle?)", file.string()));
     checkReadableFile(file, "pbrt scene");
+    sources_.push_back(file);
     std::ifstream in(file, std::ios::binary);
     std::stringstream buffer;
     buffer << in.rdbuf();
@@ -256,6 +257,7 @@ class Importer {
     d.image = image_;
     d.render = render_;
     d.background = colourOf(background_);
+    d.sources = std::move(sources_);
     d.objects = std::move(objects_);
     if (!meshes_.empty()) d.meshes = std::move(meshes_);
     if (!lights_.empty()) d.lights = std::move(lights_);
@@ -1011,6 +1013,7 @@ class Importer {
   Named<MeshDesc> meshes_;
   std::optional<EnvironmentDesc> environment_;
   Vec3 background_{0.0f};
+  std::vector<fs::path> sources_;
 };
 
 }  // namespace

@@ -252,6 +252,7 @@ MeshFile readPly(const std::filesystem::path& path) {
   }
 
   MeshFile out;
+  out.files.push_back(path);
   auto mesh = std::make_shared<TriangleMesh>();
   Body body(data, pos, format, name, line + 1);
   uint64_t vertexCount = 0;

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -65,6 +66,10 @@ struct Scene {
   bool hasShadowFilters = false;
   // Whether something moves during the shutter (rays then get random times: motion blur).
   bool hasMotion = false;
+  // Every file the image depends on, in the order read: the scene file and its includes, meshes
+  // (with their MTL and buffers), textures and environment maps. A checkpoint's fingerprint
+  // hashes them.
+  std::vector<std::filesystem::path> inputFiles;
 };
 
 }  // namespace kousen

@@ -66,7 +66,9 @@ Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* war
   buffer << in.rdbuf();
   std::string text = buffer.str();
   if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte order mark
-  return loadSceneFromText(text, file.string(), file.parent_path(), warnings, limits);
+  SceneDescription d = readSceneJson(text, file.string());
+  d.sources.push_back(file);
+  return loadSceneFromDescription(d, file.parent_path(), warnings, limits);
 }
 
 }  // namespace kousen
