@@ -1,15 +1,14 @@
 #include "render_command.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "exit_status.h"
 #include "interrupts.h"
@@ -17,14 +16,12 @@
 #include "kousen/math/hash.h"
 #include "kousen/render/aov.h"
 #include "kousen/render/checkpoint.h"
-#include "kousen/render/path.h"
 #include "kousen/render/renderer.h"
-#include "kousen/render/whitted.h"
-#include "kousen/scene/scene_loader.h"
 #include "kousen/util/atomic_file.h"
 #include "kousen/util/error.h"
 #include "kousen/util/parallel.h"
 #include "progress.h"
+#include "render_setup.h"
 
 namespace kousen {
 
@@ -95,6 +92,61 @@ nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double sec
           {"seed", job.seed}};
 }
 
+// When to save the film between passes: a checkpoint every --checkpoint-every seconds, a
+// preview of the image so far every --preview-every seconds.
+class Autosave {
+ public:
+  Autosave(const RenderOptions& o, std::string checkpoint, uint64_t fingerprint,
+           std::function<void(Image)> writeOutput)
+      : options_(o),
+        checkpoint_(std::move(checkpoint)),
+        fingerprint_(fingerprint),
+        writeOutput_(std::move(writeOutput)) {}
+
+  void afterPass(const Film& film) {
+    if (!checkpoint_.empty() && since(lastSave_) >= options_.checkpointEvery) {
+      writeCheckpoint(checkpoint_, film, fingerprint_);
+      lastSave_ = Clock::now();
+    }
+    if (options_.previewEvery > 0 && since(lastPreview_) >= options_.previewEvery) {
+      writeOutput_(film.resolve());  // atomically, like the final image
+      lastPreview_ = Clock::now();
+    }
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  }
+  const RenderOptions& options_;
+  std::string checkpoint_;
+  uint64_t fingerprint_;
+  std::function<void(Image)> writeOutput_;
+  Clock::time_point lastSave_ = Clock::now(), lastPreview_ = lastSave_;
+};
+
+// The warnings a finished render owes the user, and its one-line summary.
+void report(const RenderOptions& o, const RenderResult& result, const RenderJob& job,
+            const std::filesystem::path& output, double seconds, double meanSpp,
+            int rayTreeBudget) {
+  if (result.rays.nonFiniteSamples)
+    std::fprintf(stderr, "kousen: warning: %llu samples were NaN or infinite and count as black\n",
+                 (unsigned long long)result.rays.nonFiniteSamples);
+  if (result.rays.truncatedTrees)
+    std::fprintf(stderr,
+                 "kousen: warning: %llu camera rays reached the ray-tree budget of %d branches "
+                 "(lower max_depth, raise min_weight, or %s)\n",
+                 (unsigned long long)result.rays.truncatedTrees, rayTreeBudget,
+                 Limits::hint("ray-tree").c_str());
+  if (!o.quiet)
+    std::fprintf(stderr,
+                 "kousen: %s: %dx%d, %.4g spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",
+                 output.c_str(), job.width, job.height, meanSpp, job.threads, seconds,
+                 double(result.rays.total()) * 1e-6,
+                 seconds > 0 ? double(result.rays.total()) / seconds * 1e-6 : 0.0);
+}
+
 }  // namespace
 
 int runRender(const RenderOptions& o) {
@@ -104,47 +156,9 @@ int runRender(const RenderOptions& o) {
     const std::filesystem::path output =
         o.output.empty() ? std::filesystem::path(o.scene).stem().string() + ".png" : o.output;
     const ImageFormat format = imageFormatFor(output);  // fail before a long render, not after
-
-    Limits limits;
-    limits.memoryBytes =
-        o.maxMemory ? o.maxMemory
-                    : uint64_t(sysconf(_SC_PHYS_PAGES)) * uint64_t(sysconf(_SC_PAGESIZE)) / 2;
-    for (const std::string& l : o.limits) limits.set(l);
-    // The command line's settings obey the same limits as the scene's.
-    auto check = [](const std::optional<int>& v, const char* option, int limit, const char* name) {
-      if (v && *v > limit)
-        throw InputError(fmt::format("{} {} is past the limit of {}; {}", option, *v, limit,
-                                     Limits::hint(name)));
-    };
-    check(o.spp, "--spp", limits.spp, "spp");
-    check(o.width, "--width", limits.resolution, "resolution");
-    check(o.height, "--height", limits.resolution, "resolution");
-    check(o.maxDepth, "--max-depth", limits.depth, "depth");
-    const uint64_t budget = limits.memoryBytes;
-    std::vector<std::string> warnings;
-    // A scene value the command line replaces is not held against a limit.
-    Limits sceneLimits = limits;
-    const int any = std::numeric_limits<int>::max();
-    if (o.width || o.height) sceneLimits.resolution = any;
-    if (o.spp) sceneLimits.spp = any;
-    if (o.maxDepth) sceneLimits.depth = any;
-    Scene scene;  // its BVHs are built with the render's workers
-    withWorkers(o.threads, [&] {
-      scene = loadScene(o.scene, &warnings, sceneLimits, sceneFormatNamed(o.format));
-    });
-    for (const auto& w : warnings)
-      std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
-    RenderSettings& s = scene.settings;
-    if (o.spp) s.spp = *o.spp;
-    if (o.time > 0 && !o.spp) s.spp = limits.spp;  // --time alone: as many samples as fit
-    if (o.width) s.width = *o.width;
-    if (o.height) s.height = *o.height;
-    if (o.maxDepth) s.maxDepth = *o.maxDepth;
-    if (o.seed) s.seed = *o.seed;
-    if (s.width > limits.resolution || s.height > limits.resolution)  // one side from the scene
-      throw InputError(fmt::format("{}: a {}x{} render is past the limit of {} pixels a side; {}",
-                                   o.scene, s.width, s.height, limits.resolution,
-                                   Limits::hint("resolution")));
+    const Limits limits = renderLimits(o);
+    Scene scene = loadForRender(o, limits);
+    const RenderSettings& s = scene.settings;
 
     InterruptGuard interrupts;
     RenderJob job{.width = s.width,
@@ -157,47 +171,20 @@ int runRender(const RenderOptions& o) {
                   .timeLimit = o.time,
                   .cancel = &interrupts.requested()};
     const Camera camera = scene.camera.make(s.width, s.height);
-    std::unique_ptr<Integrator> integrator;
-    if (aov)
-      integrator = std::make_unique<AovIntegrator>(scene, *aov);
-    else if (s.integrator == IntegratorKind::kPath)
-      integrator = std::make_unique<PathIntegrator>(scene);
-    else
-      integrator = std::make_unique<WhittedIntegrator>(scene);
+    const std::unique_ptr<Integrator> integrator = integratorFor(scene, aov);
+    checkMemory(o, scene, limits.memoryBytes);
 
-    // The film (sums and counts) and two images (resolved, and its 8-bit copy).
-    const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
-    const uint64_t filmBytes = pixels * (sizeof(Rgb) + sizeof(uint32_t) + 2 * sizeof(Rgb));
-    if (filmBytes + scene.geometryBytesEstimate > budget)
-      throw InputError(fmt::format(
-          "{}: a {}x{} render needs about {} MiB for its images and {} MiB for the geometry, more "
-          "than the memory limit of {} MiB (--max-memory; the default is half the physical memory)",
-          o.scene, s.width, s.height, filmBytes >> 20, scene.geometryBytesEstimate >> 20,
-          budget >> 20));
     const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
     // Reading every input again costs time only renders that checkpoint need spend.
     const uint64_t print = checkpointPath.empty() ? 0 : fingerprint(scene, aov);
     Film film = o.resume.empty() ? Film(s.width, s.height)
                                  : readCheckpoint(o.resume, print, s.width, s.height);
-    auto lastSave = std::chrono::steady_clock::now(), lastPreview = lastSave;
-    const bool eightBit = format == ImageFormat::kPng;
     auto writeOutput = [&](Image image) {
-      writeImage(eightBit ? forDisplay(std::move(image), aov) : image, output,
+      writeImage(format == ImageFormat::kPng ? forDisplay(std::move(image), aov) : image, output,
                  aov && aovIsData(*aov) ? Encoding::kData : Encoding::kColour);
     };
-    auto since = [](auto t) {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    };
-    job.afterPass = [&](const Film& f) {
-      if (!checkpointPath.empty() && since(lastSave) >= o.checkpointEvery) {
-        writeCheckpoint(checkpointPath, f, print);
-        lastSave = std::chrono::steady_clock::now();
-      }
-      if (o.previewEvery > 0 && since(lastPreview) >= o.previewEvery) {
-        writeOutput(f.resolve());  // atomically, like the final image
-        lastPreview = std::chrono::steady_clock::now();
-      }
-    };
+    Autosave autosave(o, checkpointPath, print, writeOutput);
+    job.afterPass = [&](const Film& f) { autosave.afterPass(f); };
 
     RenderProgress progress;
     const auto start = std::chrono::steady_clock::now();
@@ -212,26 +199,11 @@ int runRender(const RenderOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!checkpointPath.empty()) writeCheckpoint(checkpointPath, film, print);
 
-    const double meanSpp = double(film.totalSamples()) / double(pixels);
+    const double meanSpp = double(film.totalSamples()) / (double(s.width) * s.height);
     writeOutput(result.image);
     if (!o.statsFile.empty())
       writeTextAtomically(o.statsFile, statsJson(result, job, seconds, meanSpp).dump(2) + "\n");
-    if (result.rays.nonFiniteSamples)
-      std::fprintf(stderr,
-                   "kousen: warning: %llu samples were NaN or infinite and count as black\n",
-                   (unsigned long long)result.rays.nonFiniteSamples);
-    if (result.rays.truncatedTrees)
-      std::fprintf(stderr,
-                   "kousen: warning: %llu camera rays reached the ray-tree budget of %d branches "
-                   "(lower max_depth, raise min_weight, or %s)\n",
-                   (unsigned long long)result.rays.truncatedTrees, s.rayTreeBudget,
-                   Limits::hint("ray-tree").c_str());
-    if (!o.quiet)
-      std::fprintf(stderr,
-                   "kousen: %s: %dx%d, %.4g spp, %d threads in %.3f s: %.3f M rays, %.2f Mrays/s\n",
-                   output.c_str(), job.width, job.height, meanSpp, job.threads, seconds,
-                   double(result.rays.total()) * 1e-6,
-                   seconds > 0 ? double(result.rays.total()) / seconds * 1e-6 : 0.0);
+    report(o, result, job, output, seconds, meanSpp, s.rayTreeBudget);
     if (interrupts.signal()) {
       const double done = double(film.totalSamples()) / (double(job.width) * job.height * job.spp);
       std::fprintf(

@@ -1,0 +1,83 @@
+#include "render_setup.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <limits>
+
+#include "kousen/render/path.h"
+#include "kousen/render/whitted.h"
+#include "kousen/scene/scene_loader.h"
+#include "kousen/util/error.h"
+#include "kousen/util/parallel.h"
+
+namespace kousen {
+
+Limits renderLimits(const RenderOptions& o) {
+  Limits limits;
+  limits.memoryBytes =
+      o.maxMemory ? o.maxMemory
+                  : uint64_t(sysconf(_SC_PHYS_PAGES)) * uint64_t(sysconf(_SC_PAGESIZE)) / 2;
+  for (const std::string& l : o.limits) limits.set(l);
+  // The command line's settings obey the same limits as the scene's.
+  auto check = [](const std::optional<int>& v, const char* option, int limit, const char* name) {
+    if (v && *v > limit)
+      throw InputError(
+          fmt::format("{} {} is past the limit of {}; {}", option, *v, limit, Limits::hint(name)));
+  };
+  check(o.spp, "--spp", limits.spp, "spp");
+  check(o.width, "--width", limits.resolution, "resolution");
+  check(o.height, "--height", limits.resolution, "resolution");
+  check(o.maxDepth, "--max-depth", limits.depth, "depth");
+  return limits;
+}
+
+Scene loadForRender(const RenderOptions& o, const Limits& limits) {
+  Limits sceneLimits = limits;
+  const int any = std::numeric_limits<int>::max();
+  if (o.width || o.height) sceneLimits.resolution = any;
+  if (o.spp) sceneLimits.spp = any;
+  if (o.maxDepth) sceneLimits.depth = any;
+  std::vector<std::string> warnings;
+  Scene scene;
+  withWorkers(o.threads, [&] {
+    scene = loadScene(o.scene, &warnings, sceneLimits, sceneFormatNamed(o.format));
+  });
+  for (const auto& w : warnings)
+    std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
+  RenderSettings& s = scene.settings;
+  if (o.spp) s.spp = *o.spp;
+  if (o.time > 0 && !o.spp) s.spp = limits.spp;  // --time alone: as many samples as fit
+  if (o.width) s.width = *o.width;
+  if (o.height) s.height = *o.height;
+  if (o.maxDepth) s.maxDepth = *o.maxDepth;
+  if (o.seed) s.seed = *o.seed;
+  if (s.width > limits.resolution || s.height > limits.resolution)  // one side from the scene
+    throw InputError(fmt::format("{}: a {}x{} render is past the limit of {} pixels a side; {}",
+                                 o.scene, s.width, s.height, limits.resolution,
+                                 Limits::hint("resolution")));
+  return scene;
+}
+
+std::unique_ptr<Integrator> integratorFor(const Scene& scene, std::optional<Aov> aov) {
+  if (aov) return std::make_unique<AovIntegrator>(scene, *aov);
+  if (scene.settings.integrator == IntegratorKind::kPath)
+    return std::make_unique<PathIntegrator>(scene);
+  return std::make_unique<WhittedIntegrator>(scene);
+}
+
+void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget) {
+  // The film (sums and counts) and two images (resolved, and its 8-bit copy).
+  const RenderSettings& s = scene.settings;
+  const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
+  const uint64_t filmBytes = pixels * (sizeof(Rgb) + sizeof(uint32_t) + 2 * sizeof(Rgb));
+  if (filmBytes + scene.geometryBytesEstimate > budget)
+    throw InputError(fmt::format(
+        "{}: a {}x{} render needs about {} MiB for its images and {} MiB for the geometry, more "
+        "than the memory limit of {} MiB (--max-memory; the default is half the physical memory)",
+        o.scene, s.width, s.height, filmBytes >> 20, scene.geometryBytesEstimate >> 20,
+        budget >> 20));
+}
+
+}  // namespace kousen

@@ -1,0 +1,33 @@
+#pragma once
+// What a render needs before it starts, each decided once: the limits the options and the scene
+// must obey, the scene with the command line's settings over its own, the integrator, and
+// whether the images and the geometry fit in memory.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "kousen/render/aov.h"
+#include "kousen/render/integrator.h"
+#include "kousen/scene/limits.h"
+#include "kousen/scene/scene.h"
+#include "render_command.h"
+
+namespace kousen {
+
+// The defaults with the user's --limit and --max-memory (half the physical memory by default);
+// a command-line setting past one is refused here, before anything is read.
+Limits renderLimits(const RenderOptions& o);
+
+// The scene (its BVHs built with the render's workers), its warnings printed, with --spp,
+// --width, --height, --max-depth and --seed over the scene's values. A scene value the command
+// line replaces is not held against a limit.
+Scene loadForRender(const RenderOptions& o, const Limits& limits);
+
+// The AOV's integrator when one is asked for, else the scene's.
+std::unique_ptr<Integrator> integratorFor(const Scene& scene, std::optional<Aov> aov);
+
+// Refuses (InputError) a render whose film, images and geometry would pass the memory limit.
+void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget);
+
+}  // namespace kousen
