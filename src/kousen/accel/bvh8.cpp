@@ -279,9 +279,9 @@ struct Entry {
 // each box (a popped subtree entered beyond the closest hit so far is skipped), and farthest
 // first for any hit, with `t` where the ray leaves each box. A shadow ray starts on a surface,
 // and the boxes nearest its origin hold that surface's own neighbourhood, which it leaves; the
-// box reaching farthest along the ray is the likelier to hold a blocker. On the six benchmark
-// meshes' shadow batches that visits 5–18% fewer nodes and up to 28% fewer packets a ray than
-// the children's stored order (ordering by the entry distance instead: 5–17%, up to 26%).
+// box reaching farthest along the ray is the likelier to hold a blocker, so it stops a shadow
+// ray after fewer nodes than the stored order or the entry order would (figures in
+// docs/performance.md, "Why the kernels are as they are").
 template <bool kNearestFirst, class LeafAddress>
 [[gnu::always_inline]] inline int32_t descend(const Bvh8::Node& n, const V8& t, int mask,
                                               Entry* stack, int& top, const Bvh8::Node* nodes,
@@ -296,9 +296,9 @@ template <bool kNearestFirst, class LeafAddress>
   // One or two (nine nodes in ten) take the same steps: a branch on how many were entered
   // mispredicted often. With one, `second` is the only child, the entry written above the top
   // (within the stack's bound, as any push) is not counted, and its prefetch is of the node
-  // loaded next anyway. The choice between two is left to a branch (GCC 12 compiles it so):
-  // its prediction lets the next node's loads start before the distances are compared, and
-  // choosing by bit masks instead made every ray 12–17% slower.
+  // loaded next anyway. The choice between two is left to a branch: its prediction lets the
+  // next node's loads start before the distances are compared, where a branch-free choice by
+  // bit masks makes every ray wait for them.
   if (!(mask & (mask - 1))) {
     const int second = mask ? __builtin_ctz(mask) : i;
     const bool swap = before(t[second], t[i]);
@@ -308,9 +308,8 @@ template <bool kNearestFirst, class LeafAddress>
     return n.child[nextSlot];
   }
   // Three or more (one node in ten): the first in order next, the second on top of the stack,
-  // the rest beneath it as they come. That visits as many nodes and packets as sorting them all
-  // (within 0.3% on the benchmark's batches) and is 1–5% faster on every batch: the insertion
-  // sort it replaced had a branch a comparison, and they mispredicted.
+  // the rest beneath it as they come. That visits about as many nodes and packets as sorting
+  // them all, without a sort's branch per comparison, which mispredicts.
   int best = i, runnerUp = __builtin_ctz(mask);
   mask &= mask - 1;
   if (before(t[runnerUp], t[best])) std::swap(best, runnerUp);

@@ -154,7 +154,6 @@ uint32_t BvhTree::build(std::span<Item> items, size_t begin, size_t end, size_t 
   // One pass over the items bins them on all three axes (the items are the memory traffic).
   // As many bins as Embree's builders use: 4 + n/20, up to 32. Large nodes, near the root where
   // a split matters most, get fine bins; small ones few, which mostly would sweep empty bins.
-  // (16 bins throughout left the dining room's SAH cost 7% above this.)
   const int bins = int(std::min<size_t>(kBins, 4 + n / 20));
   // Two sets of bins, for even and odd items, merged before the sweep: neighbouring items mostly
   // fall in the same bin, and one set would make each update wait for the one before.

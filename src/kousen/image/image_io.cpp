@@ -87,10 +87,9 @@ void writePng(const Image& image, const std::filesystem::path& path, Encoding en
     throw std::runtime_error(fmt::format("{}: PNG write failed: {}", path.string(), pngMessage));
   }
   png_init_io(png, f.get());
-  // For speed over size: zlib's fastest level with every row Sub-filtered writes the lecture
-  // scene's 1280 × 720 in a quarter of the time of the defaults (level 6, filters chosen row by
-  // row), 35% larger (docs/performance.md). A render's image is rewritten at every preview, and
-  // EXR is there for the archive.
+  // For speed over size: zlib's fastest level with every row Sub-filtered, since a render's
+  // image is rewritten at every preview, and EXR is there for the archive (the time and size
+  // against the defaults are in docs/performance.md).
   png_set_compression_level(png, 1);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,

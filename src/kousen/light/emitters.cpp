@@ -38,9 +38,8 @@ Emitters::Emitters(const Aggregate& aggregate) {
 double Emitters::sampledSolidAngle(const Emitter& em, const Vec3& from,
                                    std::array<Vec3, 3>* directions) {
   // Below about half a steradian, area sampling's density varies little over the triangle and
-  // costs less (measured: a quad light 0.3 above a plane, 5x lower variance by solid angle; the
-  // Cornell box's light, 0.05-0.5 sr from most of the box, no gain for 20% more time); near a
-  // hemisphere the spherical construction loses precision.
+  // costs less, so it gives less noise per second (docs/performance.md); near a hemisphere the
+  // spherical construction loses precision.
   constexpr double kMin = 0.5, kMax = 6.2;
   if (!em.triangle) return 0;
   // Every point of the triangle is at least its plane's distance h away, so Ω ≤ area / h²:
