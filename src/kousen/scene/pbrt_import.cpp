@@ -376,6 +376,14 @@ class Importer {
     if (d.kind != Token::Kind::kWord)
       fail(file, d.line, fmt::format("expected a directive, found '{}'", d.text));
     const std::string& name = d.text;
+    if (!transformDirective(name, t, i, file, d) && !blockDirective(name, t, i, file, d, depth) &&
+        !optionDirective(name, t, i, file, d) && !worldDirective(name, t, i, file, d))
+      fail(file, d.line, fmt::format("unknown directive '{}'", name));
+  }
+
+  // The current transform: Translate … ReverseOrientation, and the motion directives (ignored).
+  bool transformDirective(const std::string& name, const std::vector<Token>& t, size_t& i,
+                          const fs::path& file, const Token& d) {
     State& s = states_.back();
     auto concat = [&](const Transform& m) { s.ctm = m.then(s.ctm); };
     if (name == "Translate") {
@@ -421,7 +429,23 @@ class Importer {
         fail(file, d.line, fmt::format("no coordinate system named '{}'", frame));
     } else if (name == "ReverseOrientation") {
       s.reverse = !s.reverse;
-    } else if (name == "AttributeBegin" || name == "TransformBegin") {
+    } else if (name == "ActiveTransform" || name == "TransformTimes") {
+      if (name == "ActiveTransform")
+        ++i;
+      else
+        needNumbers(t, i, 2, file, name);
+      warn(file, d.line, fmt::format("{} (motion blur) is not supported; ignored", name));
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  // Blocks and files: attributes, the world, objects and their instances, includes.
+  bool blockDirective(const std::string& name, const std::vector<Token>& t, size_t& i,
+                      const fs::path& file, const Token& d, int depth) {
+    State& s = states_.back();
+    if (name == "AttributeBegin" || name == "TransformBegin") {
       states_.push_back(s);
       transformOnly_.push_back(name == "TransformBegin");
     } else if (name == "AttributeEnd" || name == "TransformEnd") {
@@ -438,7 +462,48 @@ class Importer {
       namedFrames_["world"] = Transform();
       s.ctm = Transform();
     } else if (name == "WorldEnd") {
-    } else if (name == "Camera") {
+    } else if (name == "ObjectBegin") {
+      const std::string object = needString(t, i, file, name);
+      if (currentObject_) fail(file, d.line, "ObjectBegin inside another object");
+      states_.push_back(s);
+      transformOnly_.push_back(false);
+      objectParts_[object];  // defined, even if empty
+      currentObject_ = object;
+    } else if (name == "ObjectEnd") {
+      if (!currentObject_) fail(file, d.line, "ObjectEnd without ObjectBegin");
+      currentObject_.reset();
+      states_.pop_back();
+      transformOnly_.pop_back();
+    } else if (name == "ObjectInstance") {
+      const std::string object = needString(t, i, file, name);
+      const auto it = objectParts_.find(object);
+      if (it == objectParts_.end())
+        fail(file, d.line, fmt::format("no object named \"{}\"", object));
+      for (const ObjectDesc& part : it->second) {
+        if (const auto* mesh = std::get_if<InstanceDesc>(&part)) {
+          InstanceDesc placed = *mesh;
+          placed.at = importedOrigin(file.string(), d.line, "ObjectInstance");
+          placed.transform = transformSteps(s.ctm);
+          objects_.push_back(std::move(placed));
+        } else {
+          warn(file, d.line, "an instanced sphere is placed without the instance's transform");
+          objects_.push_back(part);
+        }
+      }
+    } else if (name == "Include" || name == "Import") {
+      const fs::path included = file.parent_path() / needString(t, i, file, name);
+      parseFile(included, depth + 1);
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  // The render's settings: camera, film, sampler, filter, integrator, and what is ignored.
+  bool optionDirective(const std::string& name, const std::vector<Token>& t, size_t& i,
+                       const fs::path& file, const Token& d) {
+    State& s = states_.back();
+    if (name == "Camera") {
       const std::string type = needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
       if (type != "perspective")
@@ -491,7 +556,25 @@ class Importer {
       Params ps = readParams(t, i, file, name);
       for (const char* quiet : {"maxnodeprims", "splitmethod"}) ps.find(quiet);
       if (name != "Accelerator") warn(file, d.line, fmt::format("{} is ignored", name));
-    } else if (name == "MakeNamedMaterial") {
+    } else if (name == "MakeNamedMedium" || name == "Attribute") {
+      needString(t, i, file, name);
+      readParams(t, i, file, name);
+      warn(file, d.line, fmt::format("{} is not supported; ignored", name));
+    } else if (name == "MediumInterface") {
+      needString(t, i, file, name);
+      if (i < t.size() && t[i].kind == Token::Kind::kString) ++i;
+      warn(file, d.line, "MediumInterface is not supported; media are ignored");
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  // What the world holds: materials, textures, lights and shapes.
+  bool worldDirective(const std::string& name, const std::vector<Token>& t, size_t& i,
+                      const fs::path& file, const Token& d) {
+    State& s = states_.back();
+    if (name == "MakeNamedMaterial") {
       const std::string material = needString(t, i, file, name);
       Params ps = readParams(t, i, file, name);
       namedMaterials_[material] = materialDesc(ps.string("type", ""), ps, file, d.line);
@@ -533,54 +616,10 @@ class Importer {
       Params ps = readParams(t, i, file, name);
       shape(type, ps, s, file, d.line);
       ps.warnUnused();
-    } else if (name == "ObjectBegin") {
-      const std::string object = needString(t, i, file, name);
-      if (currentObject_) fail(file, d.line, "ObjectBegin inside another object");
-      states_.push_back(s);
-      transformOnly_.push_back(false);
-      objectParts_[object];  // defined, even if empty
-      currentObject_ = object;
-    } else if (name == "ObjectEnd") {
-      if (!currentObject_) fail(file, d.line, "ObjectEnd without ObjectBegin");
-      currentObject_.reset();
-      states_.pop_back();
-      transformOnly_.pop_back();
-    } else if (name == "ObjectInstance") {
-      const std::string object = needString(t, i, file, name);
-      const auto it = objectParts_.find(object);
-      if (it == objectParts_.end())
-        fail(file, d.line, fmt::format("no object named \"{}\"", object));
-      for (const ObjectDesc& part : it->second) {
-        if (const auto* mesh = std::get_if<InstanceDesc>(&part)) {
-          InstanceDesc placed = *mesh;
-          placed.at = importedOrigin(file.string(), d.line, "ObjectInstance");
-          placed.transform = transformSteps(s.ctm);
-          objects_.push_back(std::move(placed));
-        } else {
-          warn(file, d.line, "an instanced sphere is placed without the instance's transform");
-          objects_.push_back(part);
-        }
-      }
-    } else if (name == "Include" || name == "Import") {
-      const fs::path included = file.parent_path() / needString(t, i, file, name);
-      parseFile(included, depth + 1);
-    } else if (name == "MakeNamedMedium" || name == "Attribute") {
-      needString(t, i, file, name);
-      readParams(t, i, file, name);
-      warn(file, d.line, fmt::format("{} is not supported; ignored", name));
-    } else if (name == "MediumInterface") {
-      needString(t, i, file, name);
-      if (i < t.size() && t[i].kind == Token::Kind::kString) ++i;
-      warn(file, d.line, "MediumInterface is not supported; media are ignored");
-    } else if (name == "ActiveTransform" || name == "TransformTimes") {
-      if (name == "ActiveTransform")
-        ++i;
-      else
-        needNumbers(t, i, 2, file, name);
-      warn(file, d.line, fmt::format("{} (motion blur) is not supported; ignored", name));
     } else {
-      fail(file, d.line, fmt::format("unknown directive '{}'", name));
+      return false;
     }
+    return true;
   }
 
   // pbrt's LookAt: the camera frame (right = up × dir, a left-handed one) as camera-from-world.
