@@ -5,8 +5,21 @@
 
 #include "compare_command.h"
 #include "convert_command.h"
+#include "kousen/render/aov.h"
+#include "kousen/scene/scene_loader.h"
 #include "render_command.h"
 #include "trace_command.h"
+
+namespace {
+
+// The words an option takes: the enum's name table.
+template <class E>
+std::vector<std::string> choices() {
+  const auto names = kousen::namesOf<E>();
+  return {names.begin(), names.end()};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Kousen: a CPU ray tracer. See docs/scene-format.md for the scene format."};
@@ -19,7 +32,7 @@ int main(int argc, char** argv) {
       ->required();
   render
       ->add_option("--format", o.format, "Scene format: auto (by extension), kousen, pbrt, mitsuba")
-      ->check(CLI::IsMember({"auto", "kousen", "pbrt", "mitsuba"}));
+      ->check(CLI::IsMember(choices<kousen::SceneFormat>()));
   render->add_option("-o,--output", o.output,
                      "Output image: .png (8-bit sRGB), .exr or .pfm (linear float); "
                      "default <scene name>.png");
@@ -33,7 +46,7 @@ int main(int argc, char** argv) {
   render->add_option("--max-depth", o.maxDepth, "Maximum depth of the ray tree")
       ->check(CLI::NonNegativeNumber);
   render->add_option("--aov", o.aov, "Write an AOV instead of colour")
-      ->check(CLI::IsMember({"hitmask", "depth", "normal", "uv", "albedo"}));
+      ->check(CLI::IsMember(choices<kousen::Aov>()));
   render->add_option("--stats", o.statsFile, "Write render statistics as JSON to this file");
   render->add_option("--checkpoint", o.checkpoint,
                      "Save the samples so far to this file now and then, and when interrupted");

@@ -152,7 +152,7 @@ void report(const RenderOptions& o, const RenderResult& result, const RenderJob&
 int runRender(const RenderOptions& o) {
   return withExitStatus([&] {
     std::optional<Aov> aov;
-    if (!o.aov.empty()) aov = parseAov(o.aov);  // CLI11 already checked the name
+    if (!o.aov.empty()) aov = valueNamed<Aov>(o.aov);  // CLI11 already checked the name
     const std::filesystem::path output =
         o.output.empty() ? std::filesystem::path(o.scene).stem().string() + ".png" : o.output;
     const ImageFormat format = imageFormatFor(output);  // fail before a long render, not after

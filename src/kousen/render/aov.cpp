@@ -4,15 +4,6 @@
 
 namespace kousen {
 
-std::optional<Aov> parseAov(const std::string& name) {
-  if (name == "hitmask") return Aov::kHitmask;
-  if (name == "depth") return Aov::kDepth;
-  if (name == "normal") return Aov::kNormal;
-  if (name == "uv") return Aov::kUv;
-  if (name == "albedo") return Aov::kAlbedo;
-  return std::nullopt;
-}
-
 bool aovIsData(Aov aov) { return aov != Aov::kAlbedo && aov != Aov::kHitmask; }
 
 Rgb AovIntegrator::li(const Ray& ray, Sampler&, RayCounts& counts) const {

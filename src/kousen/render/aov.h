@@ -6,13 +6,22 @@
 #include "kousen/math/rgb.h"
 #include "kousen/render/integrator.h"
 #include "kousen/scene/scene.h"
+#include "kousen/util/names.h"
 
 namespace kousen {
 
 // Arbitrary output variables: what the camera ray sees, other than colour.
 enum class Aov { kHitmask, kDepth, kNormal, kUv, kAlbedo };
+template <>
+struct Names<Aov> {
+  static constexpr std::string_view kWhat = "AOV";
+  static constexpr std::array<std::pair<std::string_view, Aov>, 5> kAll{{{"hitmask", Aov::kHitmask},
+                                                                         {"depth", Aov::kDepth},
+                                                                         {"normal", Aov::kNormal},
+                                                                         {"uv", Aov::kUv},
+                                                                         {"albedo", Aov::kAlbedo}}};
+};
 
-std::optional<Aov> parseAov(const std::string& name);
 // Whether the values are data (written to 8-bit images without the sRGB curve) or colours.
 bool aovIsData(Aov aov);
 
