@@ -243,6 +243,43 @@ void expectConvertsToTheSameImage(const std::string& scene, const std::string& n
 TEST(Cli, ImportedScenesRenderAndConvertToTheSameImage) {
   expectConvertsToTheSameImage(KOUSEN_SOURCE_DIR "/scenes/pbrt/spheres.pbrt", "pbrt-spheres");
   expectConvertsToTheSameImage(KOUSEN_SOURCE_DIR "/scenes/mitsuba/spheres.xml", "mitsuba-spheres");
+  // The analytic shapes, instanced ones, a spot light and an area light, from both formats.
+  const fs::path pbrt = temp("kousen-quadrics.pbrt");
+  std::ofstream(pbrt) << R"(LookAt 0 -6 2  0 0 0  0 0 1
+    Camera "perspective" "float fov" [ 50 ]
+    Integrator "path" "integer maxdepth" [ 3 ]
+    WorldBegin
+    LightSource "spot" "point3 from" [ 0 -3 4 ] "point3 to" [ 0 0 0 ] "float coneangle" [ 40 ]
+    AttributeBegin
+      AreaLightSource "diffuse" "rgb L" [ 4 4 3 ]
+      Translate 0 0 3
+      ReverseOrientation
+      Shape "disk" "float radius" [ 1 ] "float innerradius" [ 0.3 ]
+    AttributeEnd
+    ObjectBegin "post"
+      Shape "cylinder" "float radius" [ 0.3 ] "float zmin" [ -1 ] "float zmax" [ 1 ] "float phimax" [ 300 ]
+    ObjectEnd
+    AttributeBegin
+      Translate -1.5 0 0
+      ObjectInstance "post"
+    AttributeEnd
+    Shape "disk" "float height" [ -1 ] "float radius" [ 5 ]
+)";
+  expectConvertsToTheSameImage(pbrt.string(), "pbrt-quadrics");
+  const fs::path xml = temp("kousen-quadrics.xml");
+  std::ofstream(xml) << R"(<scene version="3.0.0">
+  <sensor type="perspective"><float name="fov" value="45"/>
+    <transform name="to_world"><lookat origin="0, 2, 6" target="0, 0, 0" up="0, 1, 0"/></transform>
+  </sensor>
+  <shape type="cube"><transform name="to_world"><scale value="0.5"/><rotate y="1" angle="30"/></transform>
+    <bsdf type="roughconductor"><string name="material" value="Au"/></bsdf></shape>
+  <shape type="cylinder"><point name="p0" value="1.5, -1, 0"/><point name="p1" value="1.5, 1, 0"/>
+    <float name="radius" value="0.3"/></shape>
+  <shape type="disk"><transform name="to_world"><rotate x="1" angle="90"/><translate y="2"/></transform>
+    <emitter type="area"><rgb name="radiance" value="5"/></emitter></shape>
+</scene>
+)";
+  expectConvertsToTheSameImage(xml.string(), "mitsuba-quadrics");
   // A pbrt file that names a missing mesh: status 2, the file and line named.
   const fs::path bad = temp("kousen-missing-mesh.pbrt");
   std::ofstream(bad) << "WorldBegin\nShape \"plymesh\" \"string filename\" \"nowhere.ply\"\n";

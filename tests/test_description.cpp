@@ -82,8 +82,16 @@ TEST(Description, KeepsEachValueAsWritten) {
     "objects": [
       {"type": "sphere", "center": [0, 0, 0], "radius": 0.1, "material": "red"},
       {"type": "instance", "of": "quad", "transform": [{"scale": 2}, {"rotate": {"axis": [0, 1, 0], "degrees": 30}}]},
-      {"type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0], "material": {"diffuse": 0.5}}
-    ]})";
+      {"type": "plane", "point": [0, -1, 0], "normal": [0, 1, 0], "material": {"diffuse": 0.5}},
+      {"type": "cylinder", "p0": [0, 0, 0], "p1": [0, 1, 0], "radius": 0.25, "phi_max": 90,
+       "material": "red", "transform": [{"matrix": [[1, 0, 0, 2], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}]},
+      {"type": "disk", "center": [0, 2, 0], "normal": [0, -1, 0], "radius": 1, "inner_radius": 0.5,
+       "material": {"emission": [4, 3, 2], "emission_sides": "back"}},
+      {"type": "box", "min": [-1, -1, -1], "max": [1, 1, 1], "material": "red",
+       "transform": [{"translate": [0, 0, -4]}, {"scale": [1, 2, 1]}]}
+    ],
+    "lights": [{"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "intensity": [5, 5, 5],
+                "angle": 30, "inner_angle": 20, "attenuation": [1, 0, 0.1]}]})";
   const auto written = writeSceneJson(readSceneJson(text, "inline.json"));
   EXPECT_EQ(difference(nlohmann::json::parse(text), written), "");
   EXPECT_EQ(written["background"].dump(), "0.25");

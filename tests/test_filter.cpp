@@ -41,7 +41,7 @@ TEST(PixelFilter, SamplesReproduceTheFiltersMoments) {
       wy2 += s.weight * s.offset.y * s.offset.y;
     }
     const double variance = filterMean(f, [](double x) { return x * x; });
-    SCOPED_TRACE(PixelFilter::name(kind));
+    SCOPED_TRACE(std::string(nameOf(kind)));
     EXPECT_NEAR(w / n, 1, 2e-3);  // the weights average to 1: a flat image stays flat
     EXPECT_NEAR(wx / n, 0, 2e-3);
     EXPECT_NEAR(wx2 / n, variance, 0.01 * variance);

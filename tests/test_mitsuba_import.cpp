@@ -376,6 +376,19 @@ TEST(MitsubaImport, ValidationNamesTheXmlLine) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), file.string() + ":2: <shape>.radius: must be > 0, got -2");
   }
+  const fs::path huge = test::writeTemp(kScratch, "huge.xml", R"(<scene version="3.0.0">
+  <shape type="cube"><transform name="to_world"><translate x="1e30"/></transform></shape>
+</scene>
+)");
+  try {
+    loadSceneFromDescription(importMitsuba(huge, nullptr), scratchDir(), nullptr);
+    FAIL() << "a translation of 1e30 passed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              huge.string() +
+                  ":2: <shape>.transform[0].matrix[0][3]: expected a finite number of "
+                  "magnitude at most 1e18, got 1e+30");
+  }
 }
 
 TEST(MitsubaImport, ErrorsNameTheFileAndLine) {

@@ -165,6 +165,26 @@ TEST(PbrtImport, AreaLightsEmitOnThePbrtSide) {
 
 // Disks and cylinders stay analytic, with every parameter pbrt gives them, and emit on
 // pbrt's side: the object-space +z of a disk (ReverseOrientation turns it over).
+// An object's disks and cylinders are placed by each instance: their own transform, then the
+// instance's.
+TEST(PbrtImport, InstancedQuadricsFollowTheInstance) {
+  std::vector<std::string> warnings;
+  const json scene = importText(R"(WorldBegin
+    ObjectBegin "wheel"
+      Translate 0 0 1
+      Shape "disk" "float radius" [ 0.5 ]
+    ObjectEnd
+    Translate 5 0 0
+    ObjectInstance "wheel")",
+                                &warnings);
+  const json& disk = scene["objects"][0];
+  ASSERT_EQ(disk["type"], "disk");
+  ASSERT_EQ(disk["transform"].size(), 2u);
+  EXPECT_EQ(disk["transform"][0]["matrix"][2][3], 1);  // its own, then the instance's
+  EXPECT_EQ(disk["transform"][1]["matrix"][0][3], 5);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
 TEST(PbrtImport, QuadricsStayAnalyticAndEmitOnThePbrtSide) {
   const json shapes = importText(R"(WorldBegin
     Shape "disk" "float height" [ 0.5 ] "float radius" [ 2 ] "float innerradius" [ 1 ]
@@ -247,6 +267,15 @@ TEST(PbrtImport, ValidationNamesThePbrtLine) {
   EXPECT_EQ(
       message("WorldBegin\nShape \"disk\" \"float radius\" [ 1 ] \"float innerradius\" [ 2 ]\n"),
       bad + ":2: disk.inner_radius: must be < radius (1), got 2");
+  // Numbers a float cannot hold, or too large to square in one, wherever they are.
+  EXPECT_EQ(message("WorldBegin\nTranslate 1e39 0 0\nShape \"disk\"\n"),
+            bad +
+                ":3: disk.transform[0].matrix[0][3]: expected a finite number of magnitude at "
+                "most 1e18, got inf");
+  EXPECT_EQ(message("WorldBegin\nShape \"trianglemesh\" \"point3 P\" [ 0 0 0 1 0 0 0 1e20 0 ]\n"),
+            bad +
+                ":2: trianglemesh.positions[7]: expected a finite number of magnitude at most "
+                "1e18, got 1e+20");
   EXPECT_EQ(
       message("Sampler \"sobol\" \"integer pixelsamples\" [ 4 ]\nFilm \"rgb\"\n"
               "  \"integer xresolution\" [ 100000 ]\nWorldBegin\n"),

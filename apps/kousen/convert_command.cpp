@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "exit_status.h"
@@ -46,7 +47,10 @@ int runConvert(const ConvertOptions& o) {
     std::vector<std::string> warnings;
     const SceneDescription description =
         format == SceneFormat::kPbrt ? importPbrt(in, &warnings) : importMitsuba(in, &warnings);
-    validate(description, Limits{});
+    // A scene that could never render is refused; the render limits are the renderer's.
+    Limits unlimited;
+    unlimited.resolution = unlimited.spp = unlimited.depth = std::numeric_limits<int>::max();
+    validate(description, unlimited);
     for (const auto& w : warnings)
       std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
     nlohmann::ordered_json scene = writeSceneJson(description);

@@ -5,6 +5,7 @@
 
 #include "compare_command.h"
 #include "convert_command.h"
+#include "kousen/rays/ray_batch.h"
 #include "kousen/render/aov.h"
 #include "kousen/scene/scene_loader.h"
 #include "render_command.h"
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
       ->required();
   rays->add_option("--kind", r.kind, "Which rays")
       ->required()
-      ->check(CLI::IsMember({"primary", "diffuse", "random", "shadow"}));
+      ->check(CLI::IsMember(choices<kousen::BatchKind>()));
   rays->add_option("-n,--count", r.count, "How many")
       ->check(CLI::Range(uint64_t(1), uint64_t(1) << 28));
   rays->add_option("--seed", r.seed, "Seed");
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
   convert->add_option("scene", v.scene, "Scene file (.pbrt, .xml)")->required();
   convert->add_option("output", v.output, "Kousen scene to write (.json)")->required();
   convert->add_option("--format", v.format, "Scene format: auto (by extension), pbrt, mitsuba")
-      ->check(CLI::IsMember({"auto", "pbrt", "mitsuba"}));
+      ->check(CLI::IsMember(choices<kousen::SceneFormat>()));
 
   kousen::CompareOptions c;
   CLI::App* compare =

@@ -77,10 +77,7 @@ int runTrace(const TraceOptions& o) {
 
 int runRays(const RaysOptions& o) {
   return withExitStatus([&] {
-    const BatchKind kind = o.kind == "primary"   ? BatchKind::kPrimary
-                           : o.kind == "diffuse" ? BatchKind::kDiffuse
-                           : o.kind == "random"  ? BatchKind::kRandom
-                                                 : BatchKind::kShadow;
+    const BatchKind kind = *valueNamed<BatchKind>(o.kind);  // CLI11 checked the name
     const MeshShape mesh(readMeshFile(o.mesh).mesh);
     const std::vector<RayRecord> rays = makeBatch(mesh, kind, o.count, o.seed);
     writeRays(o.output, rays);

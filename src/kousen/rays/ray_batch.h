@@ -6,6 +6,7 @@
 
 #include "kousen/accel/mesh_shape.h"
 #include "kousen/rays/ray_file.h"
+#include "kousen/util/names.h"
 
 namespace kousen {
 
@@ -24,6 +25,15 @@ enum class BatchKind {
   kDiffuse,  // cosine-distributed bounces from the primary rays' hits
   kRandom,   // origins uniform in the enlarged box, directions uniform on the sphere
   kShadow,   // from the primary rays' hits to a point light above the box (segments)
+};
+template <>
+struct Names<BatchKind> {
+  static constexpr std::string_view kWhat = "ray batch kind";
+  static constexpr std::array<std::pair<std::string_view, BatchKind>, 4> kAll{
+      {{"primary", BatchKind::kPrimary},
+       {"diffuse", BatchKind::kDiffuse},
+       {"random", BatchKind::kRandom},
+       {"shadow", BatchKind::kShadow}}};
 };
 std::vector<RayRecord> makeBatch(const MeshShape& mesh, BatchKind kind, size_t count,
                                  uint64_t seed);

@@ -10,18 +10,18 @@ namespace {
 constexpr int kBins = 1024;
 }
 
-const char* PixelFilter::name(Kind kind) {
+float PixelFilter::usualRadius(Kind kind) {
   switch (kind) {
     case Kind::kBox:
-      return "box";
+      return 0.5f;
     case Kind::kTent:
-      return "tent";
+      return 1;
     case Kind::kGaussian:
-      return "gaussian";
+      return 1.5f;
     case Kind::kMitchell:
-      return "mitchell";
+      return 2;
   }
-  return "";
+  return 0.5f;
 }
 
 float PixelFilter::evaluate1D(float x) const {

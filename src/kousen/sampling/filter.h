@@ -5,6 +5,7 @@
 
 #include "kousen/math/guided_cdf.h"
 #include "kousen/math/vec.h"
+#include "kousen/util/names.h"
 
 namespace kousen {
 
@@ -31,7 +32,8 @@ class PixelFilter {
   // The box of radius ½ is the plain pixel average: offsets are u − ½ exactly.
   bool isPixelBox() const { return kind_ == Kind::kBox && radius_ == 0.5f; }
 
-  static const char* name(Kind kind);
+  // Each filter's usual radius: the box of one pixel, tent 1, Gaussian 1.5, Mitchell 2.
+  static float usualRadius(Kind kind);
 
  private:
   float sample1D(float u, float* sign) const;
@@ -40,6 +42,16 @@ class PixelFilter {
   float radius_;
   float weightScale_ = 1;  // ∫|f₁| / ∫f₁
   GuidedCdf cdf_;          // of |f₁| over equal bins of [−radius, radius]
+};
+
+template <>
+struct Names<PixelFilter::Kind> {
+  using K = PixelFilter::Kind;
+  static constexpr std::string_view kWhat = "filter";
+  static constexpr std::array<std::pair<std::string_view, K>, 4> kAll{{{"box", K::kBox},
+                                                                       {"tent", K::kTent},
+                                                                       {"gaussian", K::kGaussian},
+                                                                       {"mitchell", K::kMitchell}}};
 };
 
 }  // namespace kousen

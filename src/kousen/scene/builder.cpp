@@ -84,15 +84,8 @@ class Builder {
     s.width = int(d.width.value_or(s.width));
     s.height = int(d.height.value_or(s.height));
     s.spp = int(d.spp.value_or(s.spp));
-    if (const auto& f = d.filter) {
-      // Radii default to each filter's usual one.
-      using K = PixelFilter::Kind;
-      const float usual = f->type == K::kBox        ? 0.5f
-                          : f->type == K::kTent     ? 1.0f
-                          : f->type == K::kGaussian ? 1.5f
-                                                    : 2.0f;
-      s.filter = PixelFilter(f->type, f->radius.value_or(usual));
-    }
+    if (const auto& f = d.filter)
+      s.filter = PixelFilter(f->type, f->radius.value_or(PixelFilter::usualRadius(f->type)));
   }
 
   void render(const RenderDesc& d) {

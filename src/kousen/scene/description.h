@@ -549,15 +549,6 @@ struct Names<AcceleratorKind> {
       {{"bvh", AcceleratorKind::kBvh}, {"linear", AcceleratorKind::kLinear}}};
 };
 template <>
-struct Names<PixelFilter::Kind> {
-  using K = PixelFilter::Kind;
-  static constexpr std::string_view kWhat = "filter";
-  static constexpr std::array<std::pair<std::string_view, K>, 4> kAll{{{"box", K::kBox},
-                                                                       {"tent", K::kTent},
-                                                                       {"gaussian", K::kGaussian},
-                                                                       {"mitchell", K::kMitchell}}};
-};
-template <>
 struct Names<MaterialType> {
   static constexpr std::string_view kWhat = "material type";
   static constexpr std::array<std::pair<std::string_view, MaterialType>, 1> kAll{

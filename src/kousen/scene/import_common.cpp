@@ -12,8 +12,8 @@ Origin importedOrigin(const std::string& file, int line, const std::string& what
 
 Colour colourOf(const Vec3& v) { return {{v.x, v.y, v.z}, false}; }
 
-TransformDesc transformSteps(const Transform& t) {
-  return {TransformStep{{}, MatrixStep{t.matrix()}}};
+TransformDesc transformSteps(const Transform& t, const Origin& owner) {
+  return {TransformStep{owner.child("transform").at(0), MatrixStep{t.matrix()}}};
 }
 
 CameraDesc importedCamera(const Transform& worldFromCamera, const Vec3& imageRight, double right,

@@ -16,8 +16,8 @@ namespace kousen {
 Origin importedOrigin(const std::string& file, int line, const std::string& what);
 
 Colour colourOf(const Vec3& v);
-// The transform as one matrix step.
-TransformDesc transformSteps(const Transform& t);
+// The transform as one matrix step of `owner`'s "transform".
+TransformDesc transformSteps(const Transform& t, const Origin& owner);
 
 // A Kousen camera for a camera frame placed by `worldFromCamera` (looking down its +z with +y
 // up) whose image right is the camera-space direction `imageRight`, and whose screen window at

@@ -46,6 +46,19 @@ const std::vector<std::string_view>& keysOf() {
 Origin originOf(const JsonNode& n) { return {n.file(), n.path()}; }
 
 struct In {
+  // Reads each key a struct lists: required unless it is optional.
+  struct Fields {
+    const JsonNode& n;
+    template <class T, class... C>
+    void operator()(std::string_view key, T& field, const C&...) const {
+      if constexpr (kIsOptional<T>) {
+        if (auto child = n.find(key)) read(*child, field.emplace());
+      } else {
+        read(n[key], field);
+      }
+    }
+  };
+
   static void read(const JsonNode& n, float& v) { v = n.number(); }
   static void read(const JsonNode& n, int64_t& v) { v = n.integer(); }
   static void read(const JsonNode& n, uint64_t& v) { v = n.unsignedInteger(); }
@@ -152,18 +165,6 @@ struct In {
     }
   }
 
-  // Reads each key a struct lists: required unless it is optional.
-  struct Fields {
-    const JsonNode& n;
-    template <class T, class... C>
-    void operator()(std::string_view key, T& field, const C&...) const {
-      if constexpr (kIsOptional<T>) {
-        if (auto child = n.find(key)) read(*child, field.emplace());
-      } else {
-        read(n[key], field);
-      }
-    }
-  };
 };
 
 std::pair<int, int> lineAndColumn(const std::string& text, size_t byte) {

@@ -21,6 +21,19 @@ concept Described = requires(const S& s) {
 };
 
 struct Out {
+  // Writes each key a struct lists, leaving out the optional ones it does not have.
+  struct Fields {
+    Json& o;
+    template <class T, class... C>
+    void operator()(std::string_view key, const T& field, const C&...) const {
+      if constexpr (kIsOptional<T>) {
+        if (field) o[std::string(key)] = write(*field);
+      } else {
+        o[std::string(key)] = write(field);
+      }
+    }
+  };
+
   // The double nearest the shortest decimal that reads back as this float: 0.1f is written
   // "0.1", not 0.10000000149011612.
   static Json write(float v) {
@@ -106,18 +119,6 @@ struct Out {
         t.step);
   }
 
-  // Writes each key a struct lists, leaving out the optional ones it does not have.
-  struct Fields {
-    Json& o;
-    template <class T, class... C>
-    void operator()(std::string_view key, const T& field, const C&...) const {
-      if constexpr (kIsOptional<T>) {
-        if (field) o[std::string(key)] = write(*field);
-      } else {
-        o[std::string(key)] = write(field);
-      }
-    }
-  };
 };
 
 }  // namespace

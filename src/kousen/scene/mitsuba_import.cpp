@@ -711,9 +711,9 @@ class Importer {
       // Mitsuba's latitude-longitude map looks along −z at its left edge, Kousen's at its
       // centre column: half a turn about y between them.
       const fs::path path = resolve(f, n, stringProperty(f, n, "filename", ""));
-      environment_ =
-          EnvironmentDesc{at(f, n), relative(path), float(numberProperty(f, n, "scale", 1)),
-                          std::nullopt, transformSteps(Transform::rotate({0, 1, 0}, 180).then(m))};
+      environment_ = EnvironmentDesc{
+          at(f, n), relative(path), float(numberProperty(f, n, "scale", 1)), std::nullopt,
+          transformSteps(Transform::rotate({0, 1, 0}, 180).then(m), at(f, n))};
     } else {
       warn(f, n,
            fmt::format("emitter '{}' is not supported; left out: its light is missing", type));
@@ -755,7 +755,7 @@ class Importer {
     MaterialDesc analytic = material;
     if (radiance && flip) analytic.emissionSides = Material::Sides::kBack;
     const MaterialRef shapeMaterial{where.child("material"), analytic};
-    const auto transform = m.isIdentity() ? std::nullopt : std::optional(transformSteps(m));
+    const auto transform = m.isIdentity() ? std::nullopt : std::optional(transformSteps(m, where));
     MeshDesc mesh;
     mesh.at = where;
     if (type == "obj" || type == "ply") {

@@ -480,15 +480,25 @@ class Importer {
       if (it == objectParts_.end())
         fail(file, d.line, fmt::format("no object named \"{}\"", object));
       for (const ObjectDesc& part : it->second) {
-        if (const auto* mesh = std::get_if<InstanceDesc>(&part)) {
-          InstanceDesc placed = *mesh;
-          placed.at = importedOrigin(file.string(), d.line, "ObjectInstance");
-          placed.transform = transformSteps(s.ctm);
-          objects_.push_back(std::move(placed));
-        } else {
+        const Origin at = importedOrigin(file.string(), d.line, "ObjectInstance");
+        ObjectDesc placed = part;
+        const bool moved = std::visit(
+            [&](auto& p) {
+              if constexpr (requires { p.transform; }) {
+                // A mesh's instance gets the instance's transform; a disk or cylinder, its own
+                // followed by the instance's.
+                TransformDesc steps = p.transform.value_or(TransformDesc{});
+                for (TransformStep& step : transformSteps(s.ctm, at)) steps.push_back(step);
+                p.transform = std::move(steps);
+                return true;
+              } else {
+                return false;
+              }
+            },
+            placed);
+        if (!moved)
           warn(file, d.line, "an instanced sphere is placed without the instance's transform");
-          objects_.push_back(part);
-        }
+        objects_.push_back(std::move(placed));
       }
     } else if (name == "Include" || name == "Import") {
       const fs::path included = file.parent_path() / needString(t, i, file, name);
@@ -844,7 +854,7 @@ class Importer {
         if (!fs::is_regular_file(path, ec))
           fail(file, line, fmt::format("infinite: cannot read '{}'", path.string()));
         environment_ = EnvironmentDesc{at, relative(path), scale, EnvironmentLayout::kEqualArea,
-                                       transformSteps(s.ctm)};
+                                       transformSteps(s.ctm, at)};
       } else {
         background_ = ps.colour("L").value_or(Vec3{1.0f}) * scale;
       }
@@ -858,6 +868,7 @@ class Importer {
   // The material of a shape: the current one, emitting if an area light is active.
   static MaterialRef shapeMaterial(const State& s, const Origin& shape, bool backFront) {
     MaterialDesc m = s.material;
+    if (m.at.file.empty()) m.at = shape.child("material");  // the default material
     if (s.areaLight) {
       using S = Material::Sides;
       m.emission = s.areaLight->radiance;
@@ -911,7 +922,7 @@ class Importer {
 
   // A mesh object's transform, orientation and material.
   static MeshDesc placed(MeshDesc mesh, const State& s) {
-    if (!s.ctm.isIdentity()) mesh.transform = transformSteps(s.ctm);
+    if (!s.ctm.isIdentity()) mesh.transform = transformSteps(s.ctm, mesh.at);
     mesh.faceNormals = true;
     if (s.reverse) mesh.reverseWinding = true;
     mesh.material = shapeMaterial(s, mesh.at, false);
@@ -999,7 +1010,7 @@ class Importer {
       const float r = float(ps.number("radius", 1)), phiMax = float(ps.number("phimax", 360));
       const Origin at = importedOrigin(file.string(), line, type);
       const auto transform =
-          s.ctm.isIdentity() ? std::nullopt : std::optional(transformSteps(s.ctm));
+          s.ctm.isIdentity() ? std::nullopt : std::optional(transformSteps(s.ctm, at));
       const auto phi = phiMax < 360 ? std::optional(phiMax) : std::nullopt;
       if (type == "disk") {
         DiskDesc disk{at,

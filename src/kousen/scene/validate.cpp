@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 namespace kousen {
@@ -27,13 +28,34 @@ std::string suggestion(const std::string& name, const std::set<std::string>& nam
   return guess ? fmt::format(" (did you mean '{}'?)", *guess) : "";
 }
 
+// Every number of a scene, from whichever reader: larger ones would overflow when squared in
+// single precision.
+void checkMagnitude(const Origin& at, float v) {
+  if (!std::isfinite(v) || std::abs(v) > kMaxMagnitude)
+    at.fail(fmt::format("expected a finite number of magnitude at most 1e18, got {}", v));
+}
+void checkMagnitude(const Origin& at, const Vec3& v) {
+  for (int i = 0; i < 3; ++i) checkMagnitude(at.at(size_t(i)), v[i]);
+}
+
 void checkRange(const Origin& at, float v, const Range& r) {
+  checkMagnitude(at, v);
   if (r.loOpen ? !(v > r.lo) : !(v >= r.lo))
     at.fail(fmt::format("must be {} {}, got {}", r.loOpen ? ">" : "≥", r.lo, v));
   if (!(v <= r.hi)) at.fail(fmt::format("must be ≤ {}, got {}", r.hi, v));
 }
 
 class Validator {
+  // Checks each key a struct lists against what the list says of it.
+  struct Fields {
+    Validator& v;
+    const Origin& at;
+    template <class T, class... C>
+    void operator()(std::string_view key, const T& field, const C&... c) const {
+      v.check(at.child(key), field, c...);
+    }
+  };
+
  public:
   Validator(const SceneDescription& scene, const Limits& limits) : limits_(limits) {
     if (scene.materials)
@@ -72,9 +94,15 @@ class Validator {
     relations(s);
   }
 
+  void check(const Origin& at, float v) { checkMagnitude(at, v); }
   void check(const Origin& at, float v, const Range& r) { checkRange(at, v, r); }
-
+  void check(const Origin& at, const Vec2& v) {
+    checkMagnitude(at.at(0), v.x);
+    checkMagnitude(at.at(1), v.y);
+  }
+  void check(const Origin& at, const Vec3& v) { checkMagnitude(at, v); }
   void check(const Origin& at, const Vec3& v, NonZero) {
+    checkMagnitude(at, v);
     if (!(dot(v, v) > 0)) at.fail("must not be the zero vector");
   }
 
@@ -107,12 +135,17 @@ class Validator {
   void check(const Origin&, const TransformStep& t) {
     if (const auto* s = std::get_if<ScaleStep>(&t.step)) {
       const Vec3 v = s->factors;
+      checkMagnitude(t.at.child("scale"), v);
       if (v.x == 0 || v.y == 0 || v.z == 0)
         t.at.child("scale").fail("scale factors must not be zero");
     } else if (const auto* r = std::get_if<RotateStep>(&t.step)) {
       check(r->at, *r);
+    } else if (const auto* d = std::get_if<TranslateStep>(&t.step)) {
+      checkMagnitude(t.at.child("translate"), d->offset);
     } else if (const auto* m = std::get_if<MatrixStep>(&t.step)) {
       const Origin matrix = t.at.child("matrix");
+      for (size_t r = 0; r < 4; ++r)
+        for (size_t c = 0; c < 4; ++c) checkMagnitude(matrix.at(r).at(c), m->m.m[r][c]);
       const auto& row = m->m.m[3];
       if (row[0] != 0 || row[1] != 0 || row[2] != 0 || row[3] != 1)
         matrix.at(3).fail("the bottom row of an affine matrix must be [0, 0, 0, 1]");
@@ -122,15 +155,6 @@ class Validator {
   }
 
  private:
-  // Checks each key a struct lists against what the list says of it.
-  struct Fields {
-    Validator& v;
-    const Origin& at;
-    template <class T, class... C>
-    void operator()(std::string_view key, const T& field, const C&... c) const {
-      v.check(at.child(key), field, c...);
-    }
-  };
 
   // What one struct's values say of each other; most have nothing.
   template <class S>
