@@ -53,6 +53,7 @@ add_library(kousen_core
   kousen/render/renderer.cpp
   kousen/render/film.cpp
   kousen/render/checkpoint.cpp
+  kousen/render/part_file.cpp
   kousen/image/image_io.cpp
   kousen/image/compare.cpp
   kousen/util/atomic_file.cpp

@@ -1,5 +1,6 @@
 // The kousen command line, end to end: the real binary, its exit status and its files.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -222,6 +223,11 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
 }
 
+std::string readFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 // A pbrt-v4 or Mitsuba 3 scene renders directly, and `kousen convert` writes a Kousen scene
 // (elsewhere: its file paths re-anchored) that renders the same image bit for bit.
 void expectConvertsToTheSameImage(const std::string& scene, const std::string& name) {
@@ -405,6 +411,78 @@ TEST(Checkpoints, EveryFileTheSceneReadIsPartOfTheFingerprint) {
   const CliRun edited = kousen(render + " --resume " + ckpt.string());
   EXPECT_EQ(edited.status, 2);
   EXPECT_NE(edited.err.find("another scene or other settings"), std::string::npos) << edited.err;
+}
+
+// A render split into N parts (kousen render --part I/N) and merged is the one-process image,
+// byte for byte, for both integrators and any N; merge refuses parts that are missing,
+// duplicated or of another render (another seed, or a mesh edited in between).
+TEST(Parts, MergedPartsAreTheOneProcessImage) {
+  const std::string size = " --width 40 --height 36 --spp 2 --threads 2 -q ";
+  for (const std::string scene : {KOUSEN_SOURCE_DIR "/scenes/lecture/08-ray-tree.json",
+                                  KOUSEN_SOURCE_DIR "/scenes/cornell-box-path.json"}) {
+    SCOPED_TRACE(scene);
+    const fs::path full = temp("kousen-parts-full.pfm"), merged = temp("kousen-parts-merged.pfm");
+    ASSERT_EQ(kousen("render " + scene + size + "-o " + full.string()).status, 0);
+    for (int n : {1, 2, 3, 5, 8}) {
+      std::string parts;
+      for (int i = 1; i <= n; ++i) {
+        const fs::path part = temp(fmt::format("kousen-part-{}-of-{}.kpart", i, n));
+        const CliRun r =
+            kousen(fmt::format("render {}{}--part {}/{} -o {}", scene, size, i, n, part.string()));
+        ASSERT_EQ(r.status, 0) << r.err;
+        parts += fmt::format(" {}", part.string());
+      }
+      const CliRun m = kousen("merge" + parts + " -o " + merged.string());
+      ASSERT_EQ(m.status, 0) << m.err;
+      EXPECT_EQ(readFile(merged), readFile(full)) << n << " parts";
+    }
+  }
+}
+
+TEST(Parts, MergeRefusesPartsThatDoNotMakeOneRender) {
+  const fs::path dir = temp("kousen-parts-bad");
+  fs::create_directories(dir);
+  const fs::path mesh = dir / "tri.obj", scene = dir / "scene.json";
+  auto writeMesh = [&](float z) {
+    std::ofstream(mesh) << "v -1 -1 " << z << "\nv 1 -1 " << z << "\nv 0 1 " << z << "\nf 1 2 3\n";
+  };
+  writeMesh(0);
+  std::ofstream(scene) << R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]},
+    "lights": [{"type": "point", "position": [0, 0, 5], "intensity": 10}],
+    "objects": [{"type": "mesh", "file": "tri.obj", "material": {}}]})";
+  auto part = [&](int i, const std::string& extra = "") {
+    const fs::path out = dir / fmt::format("p{}{}.kpart", i, extra.empty() ? "" : "x");
+    const CliRun r = kousen(fmt::format("render {} --width 40 --height 20 -q --part {}/3 {} -o {}",
+                                        scene.string(), i, extra, out.string()));
+    EXPECT_EQ(r.status, 0) << r.err;
+    return fmt::format(" {}", out.string());
+  };
+  const std::string p1 = part(1), p2 = part(2), p3 = part(3);
+  const std::string out = " -o " + (dir / "out.pfm").string();
+  EXPECT_EQ(kousen("merge" + p1 + p2 + p3 + out).status, 0);
+  auto refused = [&](const std::string& parts, const std::string& why) {
+    const CliRun r = kousen("merge" + parts + out);
+    EXPECT_EQ(r.status, 2) << parts;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+  };
+  refused(p1 + p3, "part 2 of 3 is missing");
+  refused(p1, "parts 2, 3 of 3 are missing");
+  refused(p1 + p1 + p2 + p3, "are both part 1 of 3");
+  refused(p1 + part(2, "--seed 9") + p3, "belongs to another render");
+  writeMesh(0.5f);
+  refused(p1 + part(2, "-q") + p3, "belongs to another render");  // the same options, another mesh
+  refused(fmt::format(" {}", scene.string()), "not a Kousen part");
+  // A part goes to a .kpart, and only a part does; I/N must be a part of N.
+  EXPECT_EQ(
+      kousen("render " + scene.string() + " -q --part 1/3 -o " + (dir / "x.png").string()).status,
+      2);
+  EXPECT_EQ(kousen("render " + scene.string() + " -q -o " + (dir / "x.kpart").string()).status, 2);
+  for (const char* bad : {"0/3", "4/3", "1/0", "2", "1/2x"})
+    EXPECT_EQ(kousen("render " + scene.string() + " -q --part " + bad + " -o " +
+                     (dir / "x.kpart").string())
+                  .status,
+              2)
+        << bad;
 }
 
 TEST(Signals, TermStopsLikeIntAndASecondInterruptQuitsAtOnce) {

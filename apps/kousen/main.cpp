@@ -8,6 +8,7 @@
 #include "kousen/rays/ray_batch.h"
 #include "kousen/render/aov.h"
 #include "kousen/scene/scene_loader.h"
+#include "merge_command.h"
 #include "render_command.h"
 #include "trace_command.h"
 
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
                    "Rewrite the output with the image so far every this many seconds")
       ->check(CLI::Range(0.0, 1e9));
   render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
+  render->add_option("--part", o.part,
+                     "Render the I-th of N disjoint sets of tiles (I/N, 1 <= I <= N) into a .kpart "
+                     "file for kousen merge");
 
   kousen::TraceOptions t;
   CLI::App* trace = app.add_subcommand(
@@ -141,6 +145,12 @@ int main(int argc, char** argv) {
   compare->add_option("image", c.image, "Image (.png, .exr, .pfm)")->required();
   compare->add_option("reference", c.reference, "Reference image of the same size")->required();
 
+  kousen::MergeOptions m;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Make the image of a render's parts (kousen render --part I/N), checked to fit");
+  merge->add_option("parts", m.parts, "Every part of the render (.kpart)")->required();
+  merge->add_option("-o,--output", m.output, "Output image: .png, .exr or .pfm")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -150,6 +160,7 @@ int main(int argc, char** argv) {
   if (trace->parsed()) return kousen::runTrace(t);
   if (rays->parsed()) return kousen::runRays(r);
   if (compare->parsed()) return kousen::runCompare(c);
+  if (merge->parsed()) return kousen::runMerge(m);
   if (convert->parsed()) return kousen::runConvert(v);
   return kousen::runRender(o);
 }

@@ -16,30 +16,18 @@
 #include "kousen/math/hash.h"
 #include "kousen/render/aov.h"
 #include "kousen/render/checkpoint.h"
+#include "kousen/render/part_file.h"
 #include "kousen/render/renderer.h"
 #include "kousen/util/atomic_file.h"
 #include "kousen/util/error.h"
 #include "kousen/util/parallel.h"
 #include "progress.h"
+#include "render_output.h"
 #include "render_setup.h"
 
 namespace kousen {
 
 namespace {
-
-// 8-bit files cannot hold the raw AOV ranges, so they get a documented mapping.
-Image forDisplay(Image image, std::optional<Aov> aov) {
-  if (aov == Aov::kNormal) {
-    for (Rgb& p : image.pixels)
-      if (p != Rgb{0.0f}) p = (p + Rgb{1.0f}) * 0.5f;
-  } else if (aov == Aov::kDepth) {
-    float far = 0;
-    for (const Rgb& p : image.pixels) far = std::max(far, p.r);
-    if (far > 0)
-      for (Rgb& p : image.pixels) p = p / far;
-  }
-  return image;
-}
 
 // Everything that changes the image: a checkpoint resumes only the render it was made by. Each
 // file the scene read counts (the scene file, its includes, meshes, textures), so a mesh edited
@@ -153,9 +141,14 @@ int runRender(const RenderOptions& o) {
   return withExitStatus([&] {
     std::optional<Aov> aov;
     if (!o.aov.empty()) aov = valueNamed<Aov>(o.aov);  // CLI11 already checked the name
-    const std::filesystem::path output =
-        o.output.empty() ? std::filesystem::path(o.scene).stem().string() + ".png" : o.output;
-    const ImageFormat format = imageFormatFor(output);  // fail before a long render, not after
+    const std::optional<TileSet> part = partOf(o);
+    // By default beside the working folder, named after the scene (and the part).
+    const std::string stem = std::filesystem::path(o.scene).stem().string();
+    const std::filesystem::path output = !o.output.empty() ? o.output
+                                         : part
+                                             ? fmt::format("{}-part-{}.kpart", stem, part->part + 1)
+                                             : stem + ".png";
+    checkOutput(o, output, part);  // fail before a long render, not after
     const Limits limits = renderLimits(o);
     Scene scene = loadForRender(o, limits);
     const RenderSettings& s = scene.settings;
@@ -169,19 +162,28 @@ int runRender(const RenderOptions& o) {
                   .filter = s.filter,
                   .motionBlur = scene.hasMotion,
                   .timeLimit = o.time,
-                  .cancel = &interrupts.requested()};
+                  .cancel = &interrupts.requested(),
+                  .tiles = part.value_or(TileSet{})};
     const Camera camera = scene.camera.make(s.width, s.height);
     const std::unique_ptr<Integrator> integrator = integratorFor(scene, aov);
     checkMemory(o, scene, limits.memoryBytes);
 
     const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
-    // Reading every input again costs time only renders that checkpoint need spend.
-    const uint64_t print = checkpointPath.empty() ? 0 : fingerprint(scene, aov);
+    // Reading every input again costs time only renders that checkpoint or make parts spend.
+    const uint64_t scenePrint = checkpointPath.empty() && !part ? 0 : fingerprint(scene, aov);
+    // A part's checkpoint resumes only that part.
+    const uint64_t print =
+        part ? hashCombine(hashCombine(scenePrint, uint64_t(part->part)), uint64_t(part->parts))
+             : scenePrint;
     Film film = o.resume.empty() ? Film(s.width, s.height)
                                  : readCheckpoint(o.resume, print, s.width, s.height);
-    auto writeOutput = [&](Image image) {
-      writeImage(format == ImageFormat::kPng ? forDisplay(std::move(image), aov) : image, output,
-                 aov && aovIsData(*aov) ? Encoding::kData : Encoding::kColour);
+    auto writeOutput = [&](Image image) { writeRenderedImage(std::move(image), output, aov); };
+    auto writeResult = [&] {
+      if (part)
+        writePart(output, {s.width, s.height, s.spp, scenePrint, aov ? int(*aov) + 1 : 0, *part},
+                  film);
+      else
+        writeOutput(film.resolve());
     };
     Autosave autosave(o, checkpointPath, print, writeOutput);
     job.afterPass = [&](const Film& f) { autosave.afterPass(f); };
@@ -190,8 +192,8 @@ int runRender(const RenderOptions& o) {
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     {
-      ProgressReporter reporter(progress, uint64_t(job.width) * job.height * uint64_t(job.spp),
-                                !o.quiet, o.time);
+      ProgressReporter reporter(
+          progress, job.tiles.pixels(job.width, job.height) * uint64_t(job.spp), !o.quiet, o.time);
       result.rays = render(camera, *integrator, job, film, &progress);
     }
     result.image = film.resolve();
@@ -199,13 +201,14 @@ int runRender(const RenderOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!checkpointPath.empty()) writeCheckpoint(checkpointPath, film, print);
 
-    const double meanSpp = double(film.totalSamples()) / (double(s.width) * s.height);
-    writeOutput(result.image);
+    const uint64_t pixels = job.tiles.pixels(s.width, s.height);
+    const double meanSpp = pixels ? double(film.totalSamples()) / double(pixels) : 0;
+    writeResult();
     if (!o.statsFile.empty())
       writeTextAtomically(o.statsFile, statsJson(result, job, seconds, meanSpp).dump(2) + "\n");
     report(o, result, job, output, seconds, meanSpp, s.rayTreeBudget);
     if (interrupts.signal()) {
-      const double done = double(film.totalSamples()) / (double(job.width) * job.height * job.spp);
+      const double done = double(film.totalSamples()) / (double(pixels) * job.spp);
       std::fprintf(
           stderr,
           "kousen: interrupted at %.1f%% of the samples: %s holds every finished sample%s\n",

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "kousen/image/image_io.h"
 #include "kousen/render/path.h"
 #include "kousen/render/whitted.h"
 #include "kousen/scene/scene_loader.h"
@@ -13,6 +14,36 @@
 #include "kousen/util/parallel.h"
 
 namespace kousen {
+
+std::optional<TileSet> partOf(const RenderOptions& o) {
+  if (o.part.empty()) return std::nullopt;
+  int i = 0, n = 0;
+  char slash = 0, rest = 0;
+  constexpr int kMaxParts = 1 << 20;
+  if (std::sscanf(o.part.c_str(), "%d%c%d%c", &i, &slash, &n, &rest) != 3 || slash != '/' ||
+      !(n >= 1 && n <= kMaxParts && i >= 1 && i <= n))
+    throw InputError(
+        fmt::format("--part {}: expected I/N, the I-th of N parts, 1 ≤ I ≤ N ≤ {} (as 2/8)", o.part,
+                    kMaxParts));
+  return TileSet{i - 1, n};
+}
+
+void checkOutput(const RenderOptions& o, const std::filesystem::path& output,
+                 const std::optional<TileSet>& part) {
+  const bool kpart = output.extension() == ".kpart";
+  if (part && !kpart)
+    throw InputError(
+        fmt::format("{}: a part (--part) is written to a .kpart file, which kousen "
+                    "merge makes the image of",
+                    output.string()));
+  if (!part && kpart)
+    throw InputError(fmt::format("{}: .kpart files are parts: give --part I/N", output.string()));
+  if (part && o.time > 0)
+    throw InputError("--time with --part: the parts of one render need the same samples");
+  if (part && o.previewEvery > 0)
+    throw InputError("--preview-every with --part: a part is no image to preview (merge it)");
+  if (!part) imageFormatFor(output);  // an unknown extension is refused here
+}
 
 Limits renderLimits(const RenderOptions& o) {
   Limits limits;

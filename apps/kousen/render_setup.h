@@ -4,16 +4,26 @@
 // whether the images and the geometry fit in memory.
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 
 #include "kousen/render/aov.h"
 #include "kousen/render/integrator.h"
+#include "kousen/render/renderer.h"
 #include "kousen/scene/limits.h"
 #include "kousen/scene/scene.h"
 #include "render_command.h"
 
 namespace kousen {
+
+// --part I/N (1 ≤ I ≤ N) as the tiles to render, or none for the whole image.
+std::optional<TileSet> partOf(const RenderOptions& o);
+
+// The output's format is known, and fits: a .kpart for a part, an image otherwise; options a
+// part cannot honour (--time, --preview-every) are refused.
+void checkOutput(const RenderOptions& o, const std::filesystem::path& output,
+                 const std::optional<TileSet>& part);
 
 // The defaults with the user's --limit and --max-memory (half the physical memory by default);
 // a command-line setting past one is refused here, before anything is read.

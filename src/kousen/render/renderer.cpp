@@ -9,18 +9,26 @@
 
 namespace kousen {
 
-namespace {
-constexpr int kTile = 16;
+uint64_t TileSet::pixels(int width, int height) const {
+  uint64_t n = 0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; x += kTile)
+      if (hasPixel(x, y, width)) n += uint64_t(std::min(kTile, width - x));
+  return n;
 }
 
 RayCounts render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
                  Film& film, RenderProgress* progress) {
-  const int tilesX = (job.width + kTile - 1) / kTile, tilesY = (job.height + kTile - 1) / kTile;
+  constexpr int kTile = TileSet::kTile;
+  const int tilesX = TileSet::tilesX(job.width), tilesY = TileSet::tilesY(job.height);
   RayCounts total;
   std::mutex countsMutex;
   auto cancelled = [&] { return job.cancel && job.cancel->load(std::memory_order_relaxed); };
-  const uint32_t first =
-      film.samples.empty() ? 0 : *std::min_element(film.samples.begin(), film.samples.end());
+  uint32_t first = uint32_t(job.spp);
+  for (int y = 0; y < job.height; ++y)
+    for (int x = 0; x < job.width; ++x)
+      if (job.tiles.hasPixel(x, y, job.width))
+        first = std::min(first, film.samples[size_t(y) * size_t(job.width) + size_t(x)]);
   if (progress) progress->samplesDone = film.totalSamples();
 
   // Passes of `step` samples: long enough that the barrier between passes costs little,
@@ -65,7 +73,8 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
       total += counts;
     };
     parallelFor(size_t(tilesX) * size_t(tilesY), 1, job.threads, [&](size_t begin, size_t stop) {
-      for (size_t t = begin; t != stop && !cancelled(); ++t) renderTile(int(t));
+      for (size_t t = begin; t != stop && !cancelled(); ++t)
+        if (job.tiles.has(int(t))) renderTile(int(t));
     });
     if (job.afterPass) job.afterPass(film);
     const double seconds =

@@ -12,6 +12,22 @@
 
 namespace kousen {
 
+// Which of the image's 16 × 16 tiles a render takes: part `part` of `parts` disjoint sets, tiles
+// dealt out in row-major order like cards (tile t to part t mod parts), so that neighbouring
+// tiles, and so the expensive regions, are shared out fairly.
+struct TileSet {
+  int part = 0, parts = 1;
+  static constexpr int kTile = 16;
+  static int tilesX(int width) { return (width + kTile - 1) / kTile; }
+  static int tilesY(int height) { return (height + kTile - 1) / kTile; }
+  bool has(int tile) const { return tile % parts == part; }
+  // Whether pixel (x, y) of a `width`-wide image is in one of the set's tiles.
+  bool hasPixel(int x, int y, int width) const {
+    return has((y / kTile) * tilesX(width) + x / kTile);
+  }
+  uint64_t pixels(int width, int height) const;
+};
+
 struct RenderJob {
   int width, height, spp;
   uint64_t seed = 0;
@@ -25,6 +41,7 @@ struct RenderJob {
   const std::atomic<bool>* cancel = nullptr;
   // Called between passes (no tile is running then), e.g. to save a checkpoint.
   std::function<void(const Film&)> afterPass = {};
+  TileSet tiles = {};  // the tiles to render (kousen render --part); the others stay empty
 };
 
 // Shared with a reporter thread: how many samples are finished.

@@ -1,0 +1,52 @@
+#include "merge_command.h"
+
+#include <fmt/format.h>
+
+#include <map>
+
+#include "exit_status.h"
+#include "kousen/image/image_io.h"
+#include "kousen/render/part_file.h"
+#include "kousen/util/error.h"
+#include "render_output.h"
+
+namespace kousen {
+
+int runMerge(const MergeOptions& o) {
+  return withExitStatus([&] {
+    imageFormatFor(o.output);  // refuse an unknown extension before reading the parts
+    std::vector<PartHeader> headers;
+    for (const std::string& p : o.parts) headers.push_back(readPart(p));
+    const PartHeader& first = headers[0];
+    std::map<int, std::string> seen;
+    for (size_t k = 0; k < headers.size(); ++k) {
+      const PartHeader& h = headers[k];
+      if (h.fingerprint != first.fingerprint || h.width != first.width ||
+          h.height != first.height || h.spp != first.spp || h.aov != first.aov ||
+          h.tiles.parts != first.tiles.parts)
+        throw InputError(fmt::format(
+            "{}: belongs to another render than {} (another scene, scene file contents, options "
+            "or number of parts)",
+            o.parts[k], o.parts[0]));
+      const auto [it, added] = seen.emplace(h.tiles.part, o.parts[k]);
+      if (!added)
+        throw InputError(fmt::format("{} and {} are both part {} of {}", it->second, o.parts[k],
+                                     h.tiles.part + 1, h.tiles.parts));
+    }
+    std::string missing;
+    for (int part = 0; part < first.tiles.parts; ++part)
+      if (!seen.count(part)) missing += fmt::format("{}{}", missing.empty() ? "" : ", ", part + 1);
+    const bool several = missing.find(',') != std::string::npos;
+    if (!missing.empty())
+      throw InputError(fmt::format("part{} {} of {} {} missing: every part is needed",
+                                   several ? "s" : "", missing, first.tiles.parts,
+                                   several ? "are" : "is"));
+    Film film(first.width, first.height);
+    for (const std::string& p : o.parts) readPart(p, &film);
+    writeRenderedImage(film.resolve(), o.output,
+                       first.aov ? std::optional(Aov(first.aov - 1)) : std::nullopt);
+    return 0;
+  });
+}
+
+}  // namespace kousen
