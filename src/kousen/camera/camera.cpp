@@ -14,7 +14,6 @@ Camera::Camera(const Vec3& eye, const Vec3& view, const Vec3& up, const ScreenWi
                int width, int height, const Lens& lens)
     : eye_(eye),
       screen_(screen),
-      width_(width),
       height_(height),
       lens_(lens),
       xScale_((screen.right - screen.left) / float(width)),

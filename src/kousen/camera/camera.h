@@ -45,7 +45,7 @@ class Camera {
  private:
   Vec3 eye_, x_, y_, z_;  // R = (x' y' z') by columns
   ScreenWindow screen_;
-  int width_, height_;
+  int height_;  // rows count down from the top: yi = height − row
   Lens lens_;
   float xScale_, yScale_;  // the screen window's extent over the image's: (right − left)/w
 };
