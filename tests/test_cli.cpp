@@ -439,6 +439,25 @@ TEST(Parts, MergedPartsAreTheOneProcessImage) {
   }
 }
 
+// --pixels renders a window alone (pbrt's pixel bounds): the same pixels, bit for bit, as that
+// region of the whole render.
+TEST(Parts, APixelWindowIsThatRegionOfTheFullRender) {
+  const std::string scene = KOUSEN_SOURCE_DIR "/scenes/cornell-box-path.json";
+  const std::string size = " --width 40 --height 36 --spp 2 --threads 2 -q ";
+  const fs::path full = temp("kousen-window-full.pfm"), window = temp("kousen-window.pfm");
+  ASSERT_EQ(kousen("render " + scene + size + "-o " + full.string()).status, 0);
+  const CliRun r = kousen("render " + scene + size + "--pixels 5,7,33,30 -o " + window.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image w = readImage(window);
+  EXPECT_EQ(w.width, 28);
+  EXPECT_EQ(w.height, 23);
+  EXPECT_TRUE(w.pixels == readImage(full).cropped(5, 7, 33, 30).pixels);
+  for (const char* bad : {"0,0,41,10", "5,5,5,10", "1,2,3", "-1,0,4,4", "0,0,4,4,"})
+    EXPECT_EQ(
+        kousen("render " + scene + size + "--pixels " + bad + " -o " + window.string()).status, 2)
+        << bad;
+}
+
 TEST(Parts, MergeRefusesPartsThatDoNotMakeOneRender) {
   const fs::path dir = temp("kousen-parts-bad");
   fs::create_directories(dir);

@@ -97,6 +97,9 @@ int main(int argc, char** argv) {
                    "Rewrite the output with the image so far every this many seconds")
       ->check(CLI::Range(0.0, 1e9));
   render->add_flag("-q,--quiet", o.quiet, "No progress and no summary line");
+  render->add_option("--pixels", o.pixels,
+                     "Render and write only the window X0,Y0,X1,Y1 (columns and rows from the top "
+                     "left, X1 and Y1 excluded), as pbrt's pixel bounds");
   render->add_option("--part", o.part,
                      "Render the I-th of N disjoint sets of tiles (I/N, 1 <= I <= N) into a .kpart "
                      "file for kousen merge");

@@ -164,6 +164,9 @@ int runRender(const RenderOptions& o) {
                   .timeLimit = o.time,
                   .cancel = &interrupts.requested(),
                   .tiles = part.value_or(TileSet{})};
+    applyWindow(o, s.width, s.height, job.tiles);
+    const TileSet& w = job.tiles;
+    const bool windowed = !o.pixels.empty();
     const Camera camera = scene.camera.make(s.width, s.height);
     const std::unique_ptr<Integrator> integrator = integratorFor(scene, aov);
     checkMemory(o, scene, limits.memoryBytes);
@@ -177,7 +180,10 @@ int runRender(const RenderOptions& o) {
              : scenePrint;
     Film film = o.resume.empty() ? Film(s.width, s.height)
                                  : readCheckpoint(o.resume, print, s.width, s.height);
-    auto writeOutput = [&](Image image) { writeRenderedImage(std::move(image), output, aov); };
+    auto writeOutput = [&](Image image) {
+      writeRenderedImage(windowed ? image.cropped(w.x0, w.y0, w.x1, w.y1) : std::move(image),
+                         output, aov);
+    };
     auto writeResult = [&] {
       if (part)
         writePart(output, {s.width, s.height, s.spp, scenePrint, aov ? int(*aov) + 1 : 0, *part},

@@ -22,7 +22,8 @@ struct RenderOptions {
   double time = 0;                  // seconds; > 0: render passes until the time is used (--time)
   double previewEvery = 0;          // seconds; > 0: rewrite the output with the image so far
   bool quiet = false;
-  std::string part;  // "I/N": render the I-th of N parts into a .kpart (kousen merge)
+  std::string part;    // "I/N": render the I-th of N parts into a .kpart (kousen merge)
+  std::string pixels;  // "X0,Y0,X1,Y1": render and write only this window (rows from the top)
 };
 
 // Loads, renders and writes; returns the exit status (0, 1, or 2 for bad input).

@@ -28,6 +28,19 @@ std::optional<TileSet> partOf(const RenderOptions& o) {
   return TileSet{i - 1, n};
 }
 
+void applyWindow(const RenderOptions& o, int width, int height, TileSet& tiles) {
+  if (o.pixels.empty()) return;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  char rest = 0;
+  if (std::sscanf(o.pixels.c_str(), "%d,%d,%d,%d%c", &x0, &y0, &x1, &y1, &rest) != 4 ||
+      !(x0 >= 0 && y0 >= 0 && x0 < x1 && y0 < y1 && x1 <= width && y1 <= height))
+    throw InputError(fmt::format(
+        "--pixels {}: expected X0,Y0,X1,Y1 with 0 ≤ X0 < X1 ≤ {} and 0 ≤ Y0 < Y1 ≤ {} (the "
+        "window's columns and rows, from the top left)",
+        o.pixels, width, height));
+  tiles.x0 = x0, tiles.y0 = y0, tiles.x1 = x1, tiles.y1 = y1;
+}
+
 void checkOutput(const RenderOptions& o, const std::filesystem::path& output,
                  const std::optional<TileSet>& part) {
   const bool kpart = output.extension() == ".kpart";
@@ -40,6 +53,8 @@ void checkOutput(const RenderOptions& o, const std::filesystem::path& output,
     throw InputError(fmt::format("{}: .kpart files are parts: give --part I/N", output.string()));
   if (part && o.time > 0)
     throw InputError("--time with --part: the parts of one render need the same samples");
+  if (part && !o.pixels.empty())
+    throw InputError("--pixels with --part: render the window, or the parts of the whole image");
   if (part && o.previewEvery > 0)
     throw InputError("--preview-every with --part: a part is no image to preview (merge it)");
   if (!part) imageFormatFor(output);  // an unknown extension is refused here

@@ -20,6 +20,9 @@ namespace kousen {
 // --part I/N (1 ≤ I ≤ N) as the tiles to render, or none for the whole image.
 std::optional<TileSet> partOf(const RenderOptions& o);
 
+// --pixels X0,Y0,X1,Y1 into `tiles` (its window), checked against the image's size.
+void applyWindow(const RenderOptions& o, int width, int height, TileSet& tiles);
+
 // The output's format is known, and fits: a .kpart for a part, an image otherwise; options a
 // part cannot honour (--time, --preview-every) are refused.
 void checkOutput(const RenderOptions& o, const std::filesystem::path& output,

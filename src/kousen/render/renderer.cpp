@@ -12,8 +12,7 @@ namespace kousen {
 uint64_t TileSet::pixels(int width, int height) const {
   uint64_t n = 0;
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; x += kTile)
-      if (hasPixel(x, y, width)) n += uint64_t(std::min(kTile, width - x));
+    for (int x = 0; x < width; ++x) n += hasPixel(x, y, width);
   return n;
 }
 
@@ -39,8 +38,11 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
     const uint32_t end = std::min(uint32_t(job.spp), s + step);
     const auto passStart = std::chrono::steady_clock::now();
     auto renderTile = [&](int tile) {
-      const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
-      const int x1 = std::min(x0 + kTile, job.width), y1 = std::min(y0 + kTile, job.height);
+      const TileSet& w = job.tiles;  // the tile, within the window
+      const int x0 = std::max((tile % tilesX) * kTile, w.x0),
+                y0 = std::max((tile / tilesX) * kTile, w.y0);
+      const int x1 = std::min({(tile % tilesX) * kTile + kTile, job.width, w.x1}),
+                y1 = std::min({(tile / tilesX) * kTile + kTile, job.height, w.y1});
       RayCounts counts;
       uint64_t added = 0;
       for (int y = y0; y < y1; ++y)

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
 
 #include "kousen/camera/camera.h"
 #include "kousen/image/image.h"
@@ -12,18 +13,20 @@
 
 namespace kousen {
 
-// Which of the image's 16 × 16 tiles a render takes: part `part` of `parts` disjoint sets, tiles
-// dealt out in row-major order like cards (tile t to part t mod parts), so that neighbouring
-// tiles, and so the expensive regions, are shared out fairly.
+// Which pixels a render takes: those of part `part` of `parts` disjoint sets of the image's
+// 16 × 16 tiles, dealt out in row-major order like cards (tile t to part t mod parts) so that
+// neighbouring tiles, and so the expensive regions, are shared out fairly; and of those, the
+// ones in the window [x0, x1) × [y0, y1) (pbrt's pixel bounds; rows from the top).
 struct TileSet {
   int part = 0, parts = 1;
+  int x0 = 0, y0 = 0, x1 = std::numeric_limits<int>::max(), y1 = std::numeric_limits<int>::max();
   static constexpr int kTile = 16;
   static int tilesX(int width) { return (width + kTile - 1) / kTile; }
   static int tilesY(int height) { return (height + kTile - 1) / kTile; }
   bool has(int tile) const { return tile % parts == part; }
-  // Whether pixel (x, y) of a `width`-wide image is in one of the set's tiles.
+  // Whether pixel (x, y) of a `width`-wide image is taken.
   bool hasPixel(int x, int y, int width) const {
-    return has((y / kTile) * tilesX(width) + x / kTile);
+    return x >= x0 && x < x1 && y >= y0 && y < y1 && has((y / kTile) * tilesX(width) + x / kTile);
   }
   uint64_t pixels(int width, int height) const;
 };
