@@ -7,7 +7,9 @@ add_library(kousen_core
   kousen/accel/mesh_shape.cpp
   kousen/geometry/instance.cpp
   kousen/geometry/placement.cpp
-  kousen/geometry/quadrics.cpp
+  kousen/geometry/cylinder.cpp
+  kousen/geometry/disk.cpp
+  kousen/geometry/box.cpp
   kousen/geometry/sphere_mesh.cpp
   kousen/math/animated_transform.cpp
   kousen/math/polynomial.cpp

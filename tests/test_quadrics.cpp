@@ -10,7 +10,9 @@
 #include <random>
 
 #include "kousen/accel/linear.h"
-#include "kousen/geometry/quadrics.h"
+#include "kousen/geometry/box.h"
+#include "kousen/geometry/cylinder.h"
+#include "kousen/geometry/disk.h"
 #include "kousen/geometry/spawn.h"
 #include "kousen/light/emitters.h"
 #include "kousen/sampling/sampler.h"

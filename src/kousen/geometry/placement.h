@@ -3,6 +3,9 @@
 // in their own object space): its box in the scene, its surface brought back from object space,
 // and how the transform stretches areas.
 
+#include <cmath>
+#include <numbers>
+
 #include "kousen/geometry/bounds.h"
 #include "kousen/geometry/shape.h"
 #include "kousen/math/transform.h"
@@ -25,6 +28,20 @@ inline Ray rayUnder(const Transform& toLocal, const Ray& r) {
 
 // How much the transform scales areas of a flat patch with unit normal n.
 float areaScaleUnder(const Transform& toWorld, const Vec3& n);
+
+// What the object-space shapes (geometry/cylinder.h, disk.h, box.h) solve in: double precision,
+// so that a ray leaving the surface (its origin pushed off it, geometry/spawn.h) finds its start
+// behind it, up to the rounding of the transform to object space, which their tMin covers.
+struct RayD {
+  double ox, oy, oz, dx, dy, dz;
+  explicit RayD(const Ray& r) : ox(r.o.x), oy(r.o.y), oz(r.o.z), dx(r.d.x), dy(r.d.y), dz(r.d.z) {}
+};
+inline constexpr double kTwoPi = 2 * std::numbers::pi;
+// The angle of (x, y) around the z axis, in [0, 2π).
+inline double phiOf(double x, double y) {
+  const double phi = std::atan2(y, x);
+  return phi < 0 ? phi + kTwoPi : phi;
+}
 
 // A shape defined in its own object space (Cylinder, Disk, Box: pbrt's quadrics and Mitsuba's
 // cube), placed in the scene by an affine transform. `Local` answers in object space:
