@@ -16,12 +16,71 @@ uint64_t TileSet::pixels(int width, int height) const {
   return n;
 }
 
-RayCounts render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
-                 Film& film, RenderProgress* progress) {
+PixelRect tileRect(const RenderJob& job, int tile) {
   constexpr int kTile = TileSet::kTile;
-  const int tilesX = TileSet::tilesX(job.width), tilesY = TileSet::tilesY(job.height);
+  const TileSet& w = job.tiles;
+  if (!w.has(tile)) return {0, 0, 0, 0};
+  const int tilesX = TileSet::tilesX(job.width);
+  return {std::max((tile % tilesX) * kTile, w.x0), std::max((tile / tilesX) * kTile, w.y0),
+          std::min({(tile % tilesX) * kTile + kTile, job.width, w.x1}),
+          std::min({(tile / tilesX) * kTile + kTile, job.height, w.y1})};
+}
+
+std::vector<int> tilesOf(const RenderJob& job) {
+  std::vector<int> tiles;
+  const int n = TileSet::tilesX(job.width) * TileSet::tilesY(job.height);
+  for (int t = 0; t < n; ++t)
+    if (tileRect(job, t).size()) tiles.push_back(t);
+  return tiles;
+}
+
+RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
+                      Film& film, std::span<const int> tiles, uint32_t end,
+                      RenderProgress* progress) {
   RayCounts total;
   std::mutex countsMutex;
+  auto cancelled = [&] { return job.cancel && job.cancel->load(std::memory_order_relaxed); };
+  auto renderTile = [&](int tile) {
+    const PixelRect r = tileRect(job, tile);
+    RayCounts counts;
+    uint64_t added = 0;
+    for (int y = r.y0; y < r.y1; ++y)
+      for (int x = r.x0; x < r.x1; ++x) {
+        const size_t i = size_t(y) * size_t(job.width) + size_t(x);
+        const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
+        // From the pixel's own count: a resumed film may be ragged.
+        for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
+          // The position in the pixel, the lens (if any), then the integrator. Sobol points are
+          // stratified in every 2^a × 2^b grid: an edge parallel to the image axes (the
+          // Cornell box's) is resolved far better than by jitter in a √spp × √spp grid.
+          // One sample a pixel goes through its centre: it draws no position.
+          Sampler sampler(mix64(pixelSeed), film.samples[i]);
+          const PixelFilter::Sample f =
+              job.filter.sample(job.spp == 1 ? Vec2{0.5f, 0.5f} : sampler.get2D());
+          const Vec2 offset{f.offset.x + 0.5f, f.offset.y + 0.5f};
+          const Vec2 lens = camera.hasLens() ? sampler.get2D() : Vec2{0.5f, 0.5f};
+          Ray ray = camera.pixelRay(x, y, offset, lens);
+          if (job.motionBlur) ray.time = sampler.get1D();
+          const Rgb value = integrator.li(ray, sampler, counts) * f.weight;
+          // A NaN or infinite sample would spoil the pixel for good: it counts as black.
+          if (isFinite(value))
+            film.sum[i] += value;
+          else
+            ++counts.nonFiniteSamples;
+        }
+      }
+    if (progress) progress->samplesDone += added;
+    std::lock_guard lock(countsMutex);
+    total += counts;
+  };
+  parallelFor(tiles.size(), 1, job.threads, [&](size_t begin, size_t stop) {
+    for (size_t t = begin; t != stop && !cancelled(); ++t) renderTile(tiles[t]);
+  });
+  return total;
+}
+
+RayCounts renderPasses(const RenderJob& job, Film& film, RenderProgress* progress,
+                       const PassFunction& pass) {
   auto cancelled = [&] { return job.cancel && job.cancel->load(std::memory_order_relaxed); };
   uint32_t first = uint32_t(job.spp);
   for (int y = 0; y < job.height; ++y)
@@ -30,54 +89,13 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
         first = std::min(first, film.samples[size_t(y) * size_t(job.width) + size_t(x)]);
   if (progress) progress->samplesDone = film.totalSamples();
 
-  // Passes of `step` samples: long enough that the barrier between passes costs little,
-  // short enough (about a second) for checkpoints between them to be frequent.
+  RayCounts total;
   uint32_t step = 1;
   const auto renderStart = std::chrono::steady_clock::now();
   for (uint32_t s = first; s < uint32_t(job.spp) && !cancelled();) {
     const uint32_t end = std::min(uint32_t(job.spp), s + step);
     const auto passStart = std::chrono::steady_clock::now();
-    auto renderTile = [&](int tile) {
-      const TileSet& w = job.tiles;  // the tile, within the window
-      const int x0 = std::max((tile % tilesX) * kTile, w.x0),
-                y0 = std::max((tile / tilesX) * kTile, w.y0);
-      const int x1 = std::min({(tile % tilesX) * kTile + kTile, job.width, w.x1}),
-                y1 = std::min({(tile / tilesX) * kTile + kTile, job.height, w.y1});
-      RayCounts counts;
-      uint64_t added = 0;
-      for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) {
-          const size_t i = size_t(y) * size_t(job.width) + size_t(x);
-          const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
-          // From the pixel's own count: a resumed film may be ragged.
-          for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
-            // The position in the pixel, the lens (if any), then the integrator. Sobol points are
-            // stratified in every 2^a × 2^b grid: an edge parallel to the image axes (the
-            // Cornell box's) is resolved far better than by jitter in a √spp × √spp grid.
-            // One sample a pixel goes through its centre: it draws no position.
-            Sampler sampler(mix64(pixelSeed), film.samples[i]);
-            const PixelFilter::Sample f =
-                job.filter.sample(job.spp == 1 ? Vec2{0.5f, 0.5f} : sampler.get2D());
-            const Vec2 offset{f.offset.x + 0.5f, f.offset.y + 0.5f};
-            const Vec2 lens = camera.hasLens() ? sampler.get2D() : Vec2{0.5f, 0.5f};
-            Ray ray = camera.pixelRay(x, y, offset, lens);
-            if (job.motionBlur) ray.time = sampler.get1D();
-            const Rgb value = integrator.li(ray, sampler, counts) * f.weight;
-            // A NaN or infinite sample would spoil the pixel for good: it counts as black.
-            if (isFinite(value))
-              film.sum[i] += value;
-            else
-              ++counts.nonFiniteSamples;
-          }
-        }
-      if (progress) progress->samplesDone += added;
-      std::lock_guard lock(countsMutex);
-      total += counts;
-    };
-    parallelFor(size_t(tilesX) * size_t(tilesY), 1, job.threads, [&](size_t begin, size_t stop) {
-      for (size_t t = begin; t != stop && !cancelled(); ++t)
-        if (job.tiles.has(int(t))) renderTile(int(t));
-    });
+    total += pass(end);
     if (job.afterPass) job.afterPass(film);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - passStart).count();
@@ -90,6 +108,14 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
       break;
   }
   return total;
+}
+
+RayCounts render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
+                 Film& film, RenderProgress* progress) {
+  const std::vector<int> tiles = tilesOf(job);
+  return renderPasses(job, film, progress, [&](uint32_t end) {
+    return renderTiles(camera, integrator, job, film, tiles, end, progress);
+  });
 }
 
 RenderResult render(const Camera& camera, const Integrator& integrator, const RenderJob& job) {

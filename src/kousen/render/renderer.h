@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <span>
+#include <vector>
 
 #include "kousen/camera/camera.h"
 #include "kousen/image/image.h"
@@ -52,11 +54,37 @@ struct RenderProgress {
   std::atomic<uint64_t> samplesDone{0};
 };
 
+// The pixels [x0, x1) × [y0, y1) of tile `tile` that `job` takes (empty when none).
+struct PixelRect {
+  int x0, y0, x1, y1;
+  size_t size() const { return x1 > x0 && y1 > y0 ? size_t(x1 - x0) * size_t(y1 - y0) : 0; }
+};
+PixelRect tileRect(const RenderJob& job, int tile);
+
+// The tiles of `job` that hold pixels it takes, in row-major order.
+std::vector<int> tilesOf(const RenderJob& job);
+
+// Adds samples to the pixels of each of `tiles` until each pixel has `end` (or the job is
+// cancelled), the tiles in parallel on job.threads workers. Sample s of a pixel is placed by
+// its Sampler (pixel seed, s) and added to the pixel's sum in index order, so a pixel's value
+// depends only on the job, the scene and how many samples it has, not on which thread, pass or
+// process took them.
+RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
+                      Film& film, std::span<const int> tiles, uint32_t end,
+                      RenderProgress* progress = nullptr);
+
+// Carries out one pass: every tile of the job up to `end` samples a pixel. Locally that is
+// renderTiles over tilesOf(job); spread over MPI ranks it is distributed/tile_dealer.h.
+using PassFunction = std::function<RayCounts(uint32_t end)>;
+
 // Adds samples to `film` (already holding some, when resuming) until every pixel has job.spp,
-// in passes over 16×16 tiles in parallel, each pass taking every pixel up to the next few
-// samples. Sample s of a pixel is placed by its Sampler (pixel seed, s) and added in index
-// order, so the film depends only on the job and the scene, not on the thread count or on where
-// a render was interrupted and resumed.
+// in passes, each taking every pixel up to the next few samples: long enough that the barrier
+// between passes costs little, short enough (about a second) for checkpoints, previews and the
+// time budget to act between them.
+RayCounts renderPasses(const RenderJob& job, Film& film, RenderProgress* progress,
+                       const PassFunction& pass);
+
+// renderPasses with the passes carried out in this process.
 RayCounts render(const Camera& camera, const Integrator& integrator, const RenderJob& job,
                  Film& film, RenderProgress* progress = nullptr);
 
