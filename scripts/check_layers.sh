@@ -3,7 +3,7 @@
 # (docs/architecture.md, "Layers"). Prints each include that points up; exits 1 if any does.
 set -euo pipefail
 cd "$(dirname "$0")/../src/kousen"
-layers=(util math image sampling geometry accel rays camera material light scene render)
+layers=(util math image sampling geometry accel rays camera material light scene render distributed)
 status=0
 for ((i = 0; i < ${#layers[@]}; ++i)); do
   for ((j = i + 1; j < ${#layers[@]}; ++j)); do

@@ -8,7 +8,11 @@ cd "$(dirname "$0")/.."
 KOUSEN_BUILD_DIR=build-asan ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DKOUSEN_SANITIZE=address,undefined -DKOUSEN_BUILD_BENCH=OFF -DKOUSEN_WERROR=ON
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^Mpi\.'
+# Open MPI's own allocations outlive MPI_Finalize: the ranks' leak check would fail on them.
+ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -R '^Mpi\.'
+
 KOUSEN_BUILD_DIR=build-tsan ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DKOUSEN_SANITIZE=thread -DKOUSEN_BUILD_BENCH=OFF -DKOUSEN_WERROR=ON
 TSAN_OPTIONS=halt_on_error=1 \

@@ -70,3 +70,12 @@ target_link_libraries(kousen_core
 if(KOUSEN_SANITIZE MATCHES "thread")
   target_compile_definitions(kousen_core PRIVATE KOUSEN_PARALLEL_STD_THREADS)
 endif()
+
+# The distributed layer: rank 0 deals tiles to MPI ranks (docs/distributed.md).
+if(MPI_CXX_FOUND)
+  add_library(kousen_distributed
+    kousen/distributed/mpi_world.cpp
+    kousen/distributed/tile_dealer.cpp
+  )
+  target_link_libraries(kousen_distributed PUBLIC kousen_core PRIVATE MPI::MPI_CXX)
+endif()

@@ -55,5 +55,15 @@ target_compile_definitions(kousen_cli_tests PRIVATE
 add_dependencies(kousen_cli_tests kousen)
 gtest_discover_tests(kousen_cli_tests DISCOVERY_TIMEOUT 60)
 
+# mpirun -np N kousen render on loopback (skipped where mpirun or MPI is absent).
+add_executable(kousen_mpi_tests test_mpi.cpp)
+target_link_libraries(kousen_mpi_tests PRIVATE kousen_core GTest::gtest_main fmt::fmt)
+target_compile_definitions(kousen_mpi_tests PRIVATE
+  KOUSEN_BINARY="$<TARGET_FILE:kousen>"
+  KOUSEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KOUSEN_HAVE_MPI=${KOUSEN_HAVE_MPI})
+add_dependencies(kousen_mpi_tests kousen)
+gtest_discover_tests(kousen_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+
 # The folders of src/kousen include only downward (docs/architecture.md, "Layers").
 add_test(NAME Layers.IncludesPointOnlyDown COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_run.h"
 #include "kousen/image/image_io.h"
 #include "kousen/rays/ray_batch.h"
 
@@ -20,34 +21,6 @@ namespace kousen {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int status;
-  std::string err;
-  std::string out;
-};
-
-CliRun kousen(const std::string& args) {
-  // ctest runs tests in parallel processes: each call gets a stderr file of its own.
-  static int calls = 0;
-  const fs::path errFile =
-      fs::temp_directory_path() /
-      ("kousen-cli-stderr-" + std::to_string(::getpid()) + "-" + std::to_string(calls++) + ".txt");
-  const fs::path outFile = errFile.string() + ".out";
-  const std::string cmd = std::string(KOUSEN_BINARY) + " " + args + " 2>" + errFile.string() +
-                          " >" + outFile.string() + " </dev/null";
-  const int raw = std::system(cmd.c_str());
-  std::ifstream in(errFile);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::stringstream out;
-  out << std::ifstream(outFile).rdbuf();
-  fs::remove(errFile);
-  fs::remove(outFile);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str(), out.str()};
-}
-
-fs::path temp(const std::string& name) { return fs::temp_directory_path() / name; }
 
 const std::string kScene = KOUSEN_SOURCE_DIR "/scenes/lecture/01-hitmask.json";
 
@@ -221,11 +194,6 @@ TEST(Cli, RaysAndTraceSpeakTheRaysFormat) {
   }
   EXPECT_EQ(kousen("trace " + mesh + " " + mesh).status, 2);  // not a rays file
   EXPECT_EQ(kousen("trace /no/such.obj " + rays.string()).status, 2);
-}
-
-std::string readFile(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // A pbrt-v4 or Mitsuba 3 scene renders directly, and `kousen convert` writes a Kousen scene

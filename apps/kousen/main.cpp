@@ -6,6 +6,9 @@
 #include "compare_command.h"
 #include "convert_command.h"
 #include "kousen/rays/ray_batch.h"
+#if KOUSEN_HAVE_MPI
+#include "kousen/distributed/mpi_world.h"
+#endif
 #include "kousen/render/aov.h"
 #include "kousen/scene/scene_loader.h"
 #include "merge_command.h"
@@ -165,5 +168,14 @@ int main(int argc, char** argv) {
   if (compare->parsed()) return kousen::runCompare(c);
   if (merge->parsed()) return kousen::runMerge(m);
   if (convert->parsed()) return kousen::runConvert(v);
+#if KOUSEN_HAVE_MPI
+  // Under mpirun (or srun) every rank runs the render: MPI_Init only then.
+  if (const auto world = kousen::MpiWorld::ifLaunched(argc, argv)) {
+    const int status = kousen::runRender(o, world.get());
+    // An error on one rank leaves the others waiting for it: end them all.
+    if ((status == 1 || status == 2) && world->size() > 1) world->abort(status);
+    return status;
+  }
+#endif
   return kousen::runRender(o);
 }

@@ -21,6 +21,9 @@
 #include "kousen/util/atomic_file.h"
 #include "kousen/util/error.h"
 #include "kousen/util/parallel.h"
+#if KOUSEN_HAVE_MPI
+#include "kousen/distributed/tile_dealer.h"
+#endif
 #include "progress.h"
 #include "render_output.h"
 #include "render_setup.h"
@@ -31,13 +34,15 @@ namespace {
 
 // Everything that changes the image: a checkpoint resumes only the render it was made by. Each
 // file the scene read counts (the scene file, its includes, meshes, textures), so a mesh edited
-// between two runs is another scene.
-uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov) {
+// between two runs is another scene. `files` gets a line "hash path" for each file (the ranks of
+// an MPI render compare them).
+uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov, std::string* files) {
   uint64_t h = 0x6b6f7573656eull;  // "kousen"
   std::vector<char> buffer(1 << 16);
   for (const auto& file : scene.inputFiles) {
     std::ifstream in(file, std::ios::binary);
     uint64_t bytes = 0;
+    const uint64_t before = h;
     while (in) {
       in.read(buffer.data(), std::streamsize(buffer.size()));
       const size_t n = size_t(in.gcount());
@@ -51,6 +56,7 @@ uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov) {
       bytes += n;
     }
     h = hashCombine(h, bytes);
+    if (files) *files += fmt::format("{:016x} {}\n", h - before, file.string());
   }
   const RenderSettings& s = scene.settings;
   for (uint64_t v : {uint64_t(s.width), uint64_t(s.height), uint64_t(s.spp), s.seed,
@@ -135,10 +141,48 @@ void report(const RenderOptions& o, const RenderResult& result, const RenderJob&
                  seconds > 0 ? double(result.rays.total()) / seconds * 1e-6 : 0.0);
 }
 
+#if KOUSEN_HAVE_MPI
+// Every rank must render the same scene: rank 0 compares each file's hash with its own and
+// names the first rank and file that differ.
+void checkRanksAgree(const MpiWorld& world, const std::string& files) {
+  const std::vector<std::string> all = world.gather(files);
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    for (size_t at = 0, end; at < text.size(); at = end + 1)
+      out.push_back(text.substr(at, (end = text.find('\n', at)) - at));
+    return out;
+  };
+  const std::vector<std::string> mine = lines(files);
+  for (size_t r = 1; r < all.size(); ++r) {
+    const std::vector<std::string> theirs = lines(all[r]);
+    for (size_t i = 0; i < std::max(mine.size(), theirs.size()); ++i) {
+      if (i < mine.size() && i < theirs.size() && mine[i] == theirs[i]) continue;
+      if (i >= theirs.size())
+        throw InputError(
+            fmt::format("rank {} renders another scene than rank 0: it does not read rank 0's {}",
+                        r, mine[i].substr(17)));
+      throw InputError(fmt::format(
+          "rank {} renders another scene than rank 0: its {} {}", r, theirs[i].substr(17),
+          i < mine.size() ? "differs from rank 0's" : "is read there and not on rank 0"));
+    }
+  }
+}
+#endif
+
 }  // namespace
 
-int runRender(const RenderOptions& o) {
-  return withExitStatus([&] {
+int runRender(const RenderOptions& options, const MpiWorld* world) {
+  RenderOptions o = options;
+  const bool worker = world && world->rank() > 0;
+#if KOUSEN_HAVE_MPI
+  // Ranks sharing a node share its cores.
+  if (world && o.threads == 0) o.threads = std::max(1, workerCount(0) / world->localSize());
+  const std::string who =
+      world && world->size() > 1 ? fmt::format("rank {} ({}): ", world->rank(), world->host()) : "";
+#else
+  const std::string who;
+#endif
+  return withExitStatus(who, [&] {
     std::optional<Aov> aov;
     if (!o.aov.empty()) aov = valueNamed<Aov>(o.aov);  // CLI11 already checked the name
     const std::optional<TileSet> part = partOf(o);
@@ -148,9 +192,9 @@ int runRender(const RenderOptions& o) {
                                          : part
                                              ? fmt::format("{}-part-{}.kpart", stem, part->part + 1)
                                              : stem + ".png";
-    checkOutput(o, output, part);  // fail before a long render, not after
+    if (!worker) checkOutput(o, output, part);  // fail before a long render, not after
     const Limits limits = renderLimits(o);
-    Scene scene = loadForRender(o, limits);
+    Scene scene = loadForRender(o, limits, /*warn=*/!worker);
     const RenderSettings& s = scene.settings;
 
     InterruptGuard interrupts;
@@ -172,8 +216,20 @@ int runRender(const RenderOptions& o) {
     checkMemory(o, scene, limits.memoryBytes);
 
     const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
-    // Reading every input again costs time only renders that checkpoint or make parts spend.
-    const uint64_t scenePrint = checkpointPath.empty() && !part ? 0 : fingerprint(scene, aov);
+    // Reading every input again costs time only renders that checkpoint, make parts or spread
+    // over ranks spend.
+    std::string files;
+    const uint64_t scenePrint =
+        checkpointPath.empty() && !part && !world ? 0 : fingerprint(scene, aov, &files);
+#if KOUSEN_HAVE_MPI
+    if (world) {
+      checkRanksAgree(*world, files);
+      if (worker) {
+        serveTiles(camera, *integrator, job, [&] { return interrupts.signal(); });
+        return interrupts.signal() ? 128 + interrupts.signal() : 0;
+      }
+    }
+#endif
     // A part's checkpoint resumes only that part.
     const uint64_t print =
         part ? hashCombine(hashCombine(scenePrint, uint64_t(part->part)), uint64_t(part->parts))
@@ -195,12 +251,28 @@ int runRender(const RenderOptions& o) {
     job.afterPass = [&](const Film& f) { autosave.afterPass(f); };
 
     RenderProgress progress;
+    int interruptedRank = -1, rankSignal = 0;  // another rank's signal that stopped the render
+    bool ranksLost = false;                    // tiles at other ranks never came back
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     {
       ProgressReporter reporter(
           progress, job.tiles.pixels(job.width, job.height) * uint64_t(job.spp), !o.quiet, o.time);
-      result.rays = render(camera, *integrator, job, film, &progress);
+#if KOUSEN_HAVE_MPI
+      if (world) {
+        std::atomic<bool> stop{false};
+        job.cancel = &stop;
+        TileDealer dealer(*world, camera, *integrator, job, film, &progress, stop,
+                          interrupts.requested());
+        result.rays =
+            renderPasses(job, film, &progress, [&](uint32_t end) { return dealer.pass(end); });
+        job.cancel = &interrupts.requested();
+        interruptedRank = dealer.interruptedRank();
+        rankSignal = dealer.interruptSignal();
+        ranksLost = !dealer.finish();
+      } else
+#endif
+        result.rays = render(camera, *integrator, job, film, &progress);
     }
     result.image = film.resolve();
     const double seconds =
@@ -213,7 +285,11 @@ int runRender(const RenderOptions& o) {
     if (!o.statsFile.empty())
       writeTextAtomically(o.statsFile, statsJson(result, job, seconds, meanSpp).dump(2) + "\n");
     report(o, result, job, output, seconds, meanSpp, s.rayTreeBudget);
-    if (interrupts.signal()) {
+    const int signal = interrupts.signal() ? interrupts.signal() : rankSignal;
+    if (signal) {
+      if (!interrupts.signal())
+        std::fprintf(stderr, "kousen: rank %d was interrupted (signal %d): the render stops\n",
+                     interruptedRank, rankSignal);
       const double done = double(film.totalSamples()) / (double(pixels) * job.spp);
       std::fprintf(
           stderr,
@@ -222,9 +298,17 @@ int runRender(const RenderOptions& o) {
           checkpointPath.empty()
               ? ""
               : fmt::format("; resume with --resume {}", checkpointPath).c_str());
-      return 128 + interrupts.signal();
     }
-    return 0;
+#if KOUSEN_HAVE_MPI
+    if (ranksLost) {
+      std::fprintf(stderr,
+                   "kousen: some ranks did not return their tiles after the stop (a rank died?); "
+                   "the image%s holds every tile that came back\n",
+                   checkpointPath.empty() ? "" : " and the checkpoint");
+      world->abort(signal ? 128 + signal : 1);
+    }
+#endif
+    return signal ? 128 + signal : 0;
   });
 }
 

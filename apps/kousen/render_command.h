@@ -26,7 +26,10 @@ struct RenderOptions {
   std::string pixels;  // "X0,Y0,X1,Y1": render and write only this window (rows from the top)
 };
 
-// Loads, renders and writes; returns the exit status (0, 1, or 2 for bad input).
-int runRender(const RenderOptions& options);
+class MpiWorld;
+
+// Loads, renders and writes; returns the exit status (0, 1, or 2 for bad input). Under MPI
+// (`world`) every rank runs it: rank 0 deals the tiles out and writes, the others render them.
+int runRender(const RenderOptions& options, const MpiWorld* world = nullptr);
 
 }  // namespace kousen

@@ -79,7 +79,7 @@ Limits renderLimits(const RenderOptions& o) {
   return limits;
 }
 
-Scene loadForRender(const RenderOptions& o, const Limits& limits) {
+Scene loadForRender(const RenderOptions& o, const Limits& limits, bool warn) {
   Limits sceneLimits = limits;
   const int any = std::numeric_limits<int>::max();
   if (o.width || o.height) sceneLimits.resolution = any;
@@ -90,7 +90,7 @@ Scene loadForRender(const RenderOptions& o, const Limits& limits) {
   withWorkers(o.threads, [&] {
     scene = loadScene(o.scene, &warnings, sceneLimits, sceneFormatNamed(o.format));
   });
-  for (const auto& w : warnings)
+  for (const auto& w : warn ? warnings : std::vector<std::string>{})
     std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());
   RenderSettings& s = scene.settings;
   if (o.spp) s.spp = *o.spp;

@@ -34,8 +34,9 @@ Limits renderLimits(const RenderOptions& o);
 
 // The scene (its BVHs built with the render's workers), its warnings printed, with --spp,
 // --width, --height, --max-depth and --seed over the scene's values. A scene value the command
-// line replaces is not held against a limit.
-Scene loadForRender(const RenderOptions& o, const Limits& limits);
+// line replaces is not held against a limit. Without `warn` the warnings are not printed (the
+// other ranks of an MPI render: rank 0 prints them).
+Scene loadForRender(const RenderOptions& o, const Limits& limits, bool warn = true);
 
 // The AOV's integrator when one is asked for, else the scene's.
 std::unique_ptr<Integrator> integratorFor(const Scene& scene, std::optional<Aov> aov);
