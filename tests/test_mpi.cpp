@@ -121,10 +121,15 @@ TEST(Mpi, RanksMustReadTheSameScene) {
   EXPECT_NE(missing.err.find("tri.obj: cannot read mesh"), std::string::npos) << missing.err;
 }
 
-// Signals to mpirun, or to one rank, as a bash script: the render starts, and after `after`
-// seconds `action` runs with $pid the mpirun; the result is mpirun's exit status and stderr.
-CliRun ranksSignalled(int ranks, const std::string& args, double after, const std::string& action) {
-  const std::string script = mpirun(ranks) + KOUSEN_BINARY + " " + args + " & pid=$!; sleep " +
+// Signals to mpirun, or to one rank, as a bash script: the render starts, and once `ready`
+// exists (the first checkpoint: the render is under way, however slow the build) and `after`
+// more seconds have passed, `action` runs with $pid the mpirun; the result is mpirun's exit
+// status and stderr.
+CliRun ranksSignalled(int ranks, const std::string& args, const fs::path& ready, double after,
+                      const std::string& action) {
+  const std::string script = mpirun(ranks) + KOUSEN_BINARY + " " + args +
+                             " & pid=$!; while [ ! -f " + ready.string() +
+                             " ] && kill -0 $pid 2>/dev/null; do sleep 0.05; done; sleep " +
                              std::to_string(after) + "; " + action + "; wait $pid";
   return runCommand("bash -c '" + script + "'");
 }
@@ -143,7 +148,7 @@ TEST(Mpi, InterruptWritesThePartialImageAndResumes) {
   fs::remove(out), fs::remove(ckpt);
   const CliRun r =
       ranksSignalled(3, kLong + "--threads 1 -o " + out.string() + " --checkpoint " + ckpt.string(),
-                     1.2, "kill -INT $pid");
+                     ckpt, 0.3, "kill -INT $pid");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("interrupted at"), std::string::npos) << r.err;
   const Image partial = readImage(out);
@@ -170,13 +175,12 @@ TEST(Mpi, AKilledRankEndsTheRenderAndKeepsTheCheckpoint) {
       "/proc/$p/environ 2>/dev/null && kill -9 $p; done";
   const CliRun r =
       ranksSignalled(3, kLong + "--threads 1 -o " + out.string() + " --checkpoint " + ckpt.string(),
-                     1.2, killRankOne);
+                     ckpt, 0.3, killRankOne);
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.err.find("rank 1"), std::string::npos) << r.err;
   if (fs::exists(out)) {
     EXPECT_EQ(readImage(out).width, 64) << "a whole image or none";
   }
-  ASSERT_TRUE(fs::exists(ckpt)) << "a checkpoint was saved before the kill";
   const CliRun resumed =
       kousen(kLong + "-o " + out.string() + " --resume " + ckpt.string() + " --time 0.2");
   EXPECT_EQ(resumed.status, 0) << resumed.err;

@@ -253,6 +253,7 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     RenderProgress progress;
     int interruptedRank = -1, rankSignal = 0;  // another rank's signal that stopped the render
     bool ranksLost = false;                    // tiles at other ranks never came back
+    nlohmann::json distributed;                // what dealing tiles to ranks cost (--stats)
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     {
@@ -270,6 +271,12 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
         interruptedRank = dealer.interruptedRank();
         rankSignal = dealer.interruptSignal();
         ranksLost = !dealer.finish();
+        const TileDealer::Overhead& cost = dealer.overhead();
+        distributed = {{"ranks", world->size()},
+                       {"tiles_dealt", cost.tiles},
+                       {"messages", cost.messages},
+                       {"rank0_messaging_s", cost.rank0Seconds},
+                       {"other_ranks_messaging_s", cost.othersSeconds}};
       } else
 #endif
         result.rays = render(camera, *integrator, job, film, &progress);
@@ -282,8 +289,11 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     const uint64_t pixels = job.tiles.pixels(s.width, s.height);
     const double meanSpp = pixels ? double(film.totalSamples()) / double(pixels) : 0;
     writeResult();
-    if (!o.statsFile.empty())
-      writeTextAtomically(o.statsFile, statsJson(result, job, seconds, meanSpp).dump(2) + "\n");
+    if (!o.statsFile.empty()) {
+      nlohmann::json stats = statsJson(result, job, seconds, meanSpp);
+      if (!distributed.is_null()) stats["distributed"] = distributed;
+      writeTextAtomically(o.statsFile, stats.dump(2) + "\n");
+    }
     report(o, result, job, output, seconds, meanSpp, s.rayTreeBudget);
     const int signal = interrupts.signal() ? interrupts.signal() : rankSignal;
     if (signal) {

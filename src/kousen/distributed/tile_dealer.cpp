@@ -14,7 +14,8 @@ namespace {
 
 // Messages, each a vector of 32-bit words:
 //   request  rank → 0: threads
-//   result   rank → 0: threads, signal, ray counts, samples added, tiles — and a request
+//   result   rank → 0: threads, signal, ray counts, samples added, nanoseconds spent on the
+//            last batch's messages, tiles — and a request
 //   batch    0 → rank: end, tiles
 //   done     0 → rank: nothing
 // where tiles = count, then per tile its index and per pixel r, g, b and the sample count.
@@ -198,6 +199,7 @@ void TileDealer::deal(int rank, uint32_t end, int threads) {
             MPI_COMM_WORLD, &s->request);
   sends_.push_back(std::move(s));
   inFlight_ += batch.size();
+  overhead_.tiles += batch.size();
 }
 
 void TileDealer::completeSends(bool wait) {
@@ -243,13 +245,16 @@ RayCounts TileDealer::pass(uint32_t end) {
     completeSends(false);
     MPI_Status status;
     if (!poller.poll(status)) continue;
+    const auto handling = Clock::now();
     const std::vector<uint32_t> message = receive(status);
     Reader in{message};
     const int threads = int(in.u32());
+    ++overhead_.messages;
     if (status.MPI_TAG == kResult) {
       const int signal = int(in.u32());
       total += unpackCounts(in);
       const uint64_t added = in.u64();
+      overhead_.othersSeconds += double(in.u64()) * 1e-9;
       inFlight_ -= unpackTiles(in, job_, film_).size();
       if (progress_) progress_->samplesDone += added;
       if (signal && !stop_) {
@@ -258,6 +263,7 @@ RayCounts TileDealer::pass(uint32_t end) {
       }
     }
     deal(status.MPI_SOURCE, end, threads);  // a result asks for the next batch
+    overhead_.rank0Seconds += std::chrono::duration<double>(Clock::now() - handling).count();
   }
   own.join();
   total += local;
@@ -294,15 +300,22 @@ void serveTiles(const Camera& camera, const Integrator& integrator, const Render
   Writer result;
   MPI_Request sending = MPI_REQUEST_NULL;
   Poller poller(0);
+  using Clock = std::chrono::steady_clock;
+  uint64_t messaging = 0;  // nanoseconds: receiving and unpacking a batch, packing its result
+  auto since = [](Clock::time_point t) {
+    return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t).count());
+  };
   for (int open = kAsked; open > 0;) {
     MPI_Status status;
     if (!poller.poll(status)) continue;
+    const auto received = Clock::now();
     const std::vector<uint32_t> message = receive(status);
     --open;
     if (status.MPI_TAG == kDone) continue;
     Reader in{message};
     const uint32_t end = in.u32();
     const std::vector<int> tiles = unpackTiles(in, job, film);
+    messaging += since(received);
     RenderProgress done;
     auto rendering = std::async(std::launch::async, [&] {
       return renderTiles(camera, integrator, job, film, tiles, end, &done);
@@ -312,14 +325,17 @@ void serveTiles(const Camera& camera, const Integrator& integrator, const Render
       if (!sent) rendering.wait_for(std::chrono::milliseconds(1));
     }
     const RayCounts counts = rendering.get();
+    const auto packing = Clock::now();
     result = Writer{};
     result.u32(threads);
     result.u32(job.cancel && *job.cancel ? uint32_t(std::max(1, signal())) : 0);
     packCounts(result, counts);
     result.u64(done.samplesDone);
+    result.u64(messaging);
     packTiles(result, job, film, tiles);
     MPI_Isend(result.words.data(), int(result.words.size()), MPI_UINT32_T, 0, kResult,
               MPI_COMM_WORLD, &sending);
+    messaging = since(packing);  // reported with the next result
     ++open;
   }
   MPI_Wait(&sending, MPI_STATUS_IGNORE);

@@ -33,6 +33,14 @@ class TileDealer {
   // after a stop (a rank died): the ranks are then past an orderly end (MPI_Abort them).
   bool finish();
 
+  // What dealing cost: CPU seconds spent on messages (receiving, packing, unpacking, sending)
+  // by rank 0 and by the other ranks together, the messages, and the tiles dealt.
+  struct Overhead {
+    double rank0Seconds = 0, othersSeconds = 0;
+    uint64_t messages = 0, tiles = 0;
+  };
+  const Overhead& overhead() const { return overhead_; }
+
   // The rank that was interrupted first and its signal, when another rank stopped the render.
   int interruptedRank() const { return interruptedRank_; }
   int interruptSignal() const { return interruptSignal_; }
@@ -62,6 +70,7 @@ class TileDealer {
   struct Send;
   std::vector<std::unique_ptr<Send>> sends_;  // batches on their way
   bool lost_ = false;
+  Overhead overhead_;
   int interruptedRank_ = -1, interruptSignal_ = 0;
 };
 
