@@ -1,10 +1,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include "kousen/render/aov.h"
 #include "kousen/render/film.h"
+#include "kousen/render/renderer.h"
 #include "test_util.h"
 
 namespace kousen {
@@ -94,6 +97,31 @@ TEST(Render, NonFiniteSamplesNeverReachTheFilm) {
     EXPECT_LE(p.r, 0.5f);
   }
   EXPECT_EQ(film.totalSamples(), 16u * 16u * 3u);
+}
+
+// Passes grow while they are short, and also, in proportion, while their fixed cost (dealing
+// tiles to MPI ranks) is more than 5 % of them.
+TEST(Render, PassesGrowUntilTheirFixedCostIsSmall) {
+  auto ends = [](double fixedSeconds, int spp) {
+    RenderJob job{.width = 4, .height = 4, .spp = spp};
+    Film film(4, 4);
+    std::vector<uint32_t> seen;
+    renderPasses(job, film, nullptr, [&](uint32_t end) {
+      seen.push_back(end);
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // past the 0.25-s floor
+      return PassResult{{}, fixedSeconds};
+    });
+    return seen;
+  };
+  // 0.3-s passes with no fixed cost keep one sample each (the first five shown); a fixed 0.06 s
+  // (20 %) makes each next pass 4 times as long.
+  EXPECT_EQ(std::vector<uint32_t>(ends(0.0, 5)), (std::vector<uint32_t>{1, 2, 3, 4, 5}));
+  // (about 4: the sleeps may last longer in a sanitizer build).
+  const std::vector<uint32_t> grown = ends(0.06, 40);
+  ASSERT_GE(grown.size(), 2u);
+  EXPECT_LE(grown.size(), 4u);
+  EXPECT_GE(grown[1] - grown[0], 3u);
+  EXPECT_EQ(grown.back(), 40u);
 }
 
 }  // namespace

@@ -34,9 +34,10 @@ namespace {
 
 // Everything that changes the image: a checkpoint resumes only the render it was made by. Each
 // file the scene read counts (the scene file, its includes, meshes, textures), so a mesh edited
-// between two runs is another scene. `files` gets a line "hash path" for each file (the ranks of
-// an MPI render compare them).
-uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov, std::string* files) {
+// between two runs is another scene, and so is a scene with other -D values. `files` gets a line
+// "hash path" for each file (the ranks of an MPI render compare them).
+uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov,
+                     const std::vector<std::string>& overrides, std::string* files) {
   uint64_t h = 0x6b6f7573656eull;  // "kousen"
   std::vector<char> buffer(1 << 16);
   for (const auto& file : scene.inputFiles) {
@@ -62,6 +63,8 @@ uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov, std::str
   for (uint64_t v : {uint64_t(s.width), uint64_t(s.height), uint64_t(s.spp), s.seed,
                      uint64_t(s.maxDepth), uint64_t(aov ? int(*aov) + 1 : 0)})
     h = hashCombine(h, v);
+  for (const std::string& o : overrides)  // -D values change the scene as an edit would
+    for (char c : o + '\n') h = hashCombine(h, uint8_t(c));
   return h;
 }
 
@@ -219,8 +222,9 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     // Reading every input again costs time only renders that checkpoint, make parts or spread
     // over ranks spend.
     std::string files;
-    const uint64_t scenePrint =
-        checkpointPath.empty() && !part && !world ? 0 : fingerprint(scene, aov, &files);
+    const uint64_t scenePrint = checkpointPath.empty() && !part && !world
+                                    ? 0
+                                    : fingerprint(scene, aov, o.overrides, &files);
 #if KOUSEN_HAVE_MPI
     if (world) {
       checkRanksAgree(*world, files);
@@ -276,7 +280,9 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
                        {"tiles_dealt", cost.tiles},
                        {"messages", cost.messages},
                        {"rank0_messaging_s", cost.rank0Seconds},
-                       {"other_ranks_messaging_s", cost.othersSeconds}};
+                       {"other_ranks_messaging_s", cost.othersSeconds},
+                       {"rank0_idle_s", cost.rank0IdleSeconds},
+                       {"other_ranks_idle_s", cost.othersIdleSeconds}};
       } else
 #endif
         result.rays = render(camera, *integrator, job, film, &progress);

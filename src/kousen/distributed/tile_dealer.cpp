@@ -2,11 +2,16 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstring>
-#include <future>
+#include <ctime>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
+
+#include "kousen/util/parallel.h"
 
 namespace kousen {
 
@@ -15,7 +20,7 @@ namespace {
 // Messages, each a vector of 32-bit words:
 //   request  rank → 0: threads
 //   result   rank → 0: threads, signal, ray counts, samples added, nanoseconds spent on the
-//            last batch's messages, tiles — and a request
+//            last batch's messages, waiting for it and rendering it, tiles — and a request
 //   batch    0 → rank: end, tiles
 //   done     0 → rank: nothing
 // where tiles = count, then per tile its index and per pixel r, g, b and the sample count.
@@ -24,20 +29,35 @@ enum Tag : int { kRequest = 1, kResult, kBatch, kDone };
 // Requests a rank keeps open: its next batch is on its way while it renders this one.
 constexpr int kAsked = 2;
 
+// What a batch should take to render: long enough that rank 0's answer (it polls every 0.25 to
+// 2 ms) arrives while the rank renders its other batch, and that messages stay rare; a batch of
+// a one-sample pass of two tiles a thread took about a millisecond, and left ranks waiting.
+constexpr double kBatchSeconds = 0.0075;
+
 // After a stop, how long rank 0 waits for the tiles out at other ranks before it gives them up
 // (a rank that died never answers): a rank that stops answers within a sample, and mpirun
 // follows the SIGTERM it sends on a rank's death by a SIGKILL within about a second.
 constexpr double kGraceSeconds = 0.25;
 
+// The CPU time of this thread: what messages cost, without the time another process had the
+// core (ranks oversubscribing the cores are descheduled at any moment).
+uint64_t threadCpuNanoseconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return uint64_t(t.tv_sec) * 1000000000u + uint64_t(t.tv_nsec);
+}
+
+// `job` for renderTiles inside withWorkers(job.threads): the arena's workers, not a new arena.
+RenderJob withinArena(const RenderJob& job) {
+  RenderJob j = job;
+  j.threads = 0;
+  return j;
+}
+
 struct Writer {
   std::vector<uint32_t> words;
   void u32(uint32_t v) { words.push_back(v); }
   void u64(uint64_t v) { words.insert(words.end(), {uint32_t(v), uint32_t(v >> 32)}); }
-  void f32(float v) {
-    uint32_t w;
-    std::memcpy(&w, &v, 4);
-    words.push_back(w);
-  }
 };
 
 struct Reader {
@@ -51,41 +71,44 @@ struct Reader {
     const uint64_t lo = u32();
     return lo | uint64_t(u32()) << 32;
   }
-  float f32() {
-    const uint32_t w = u32();
-    float v;
-    std::memcpy(&v, &w, 4);
-    return v;
-  }
 };
 
+// A tile's pixels row by row: the rows' sums (three floats a pixel), then their counts, copied
+// a row at a time (a word at a time, packing was most of the messages' cost).
 void packTiles(Writer& out, const RenderJob& job, const Film& film, std::span<const int> tiles) {
+  size_t words = 1;
+  for (int tile : tiles) words += 1 + 4 * tileRect(job, tile).size();
+  out.words.reserve(out.words.size() + words);
   out.u32(uint32_t(tiles.size()));
   for (int tile : tiles) {
     out.u32(uint32_t(tile));
     const PixelRect r = tileRect(job, tile);
-    for (int y = r.y0; y < r.y1; ++y)
-      for (int x = r.x0; x < r.x1; ++x) {
-        const size_t i = size_t(y) * size_t(job.width) + size_t(x);
-        out.f32(film.sum[i].r), out.f32(film.sum[i].g), out.f32(film.sum[i].b);
-        out.u32(film.samples[i]);
-      }
+    const size_t n = size_t(r.x1 - r.x0);
+    for (int y = r.y0; y < r.y1; ++y) {
+      const size_t i = size_t(y) * size_t(job.width) + size_t(r.x0), at = out.words.size();
+      out.words.resize(at + 4 * n);
+      std::memcpy(&out.words[at], &film.sum[i], n * sizeof(Rgb));
+      std::memcpy(&out.words[at + 3 * n], &film.samples[i], n * sizeof(uint32_t));
+    }
   }
 }
 
 std::vector<int> unpackTiles(Reader& in, const RenderJob& job, Film& film) {
+  static_assert(sizeof(Rgb) == 3 * sizeof(uint32_t) && std::is_trivially_copyable_v<Rgb>);
   std::vector<int> tiles(in.u32());
   const int count = TileSet::tilesX(job.width) * TileSet::tilesY(job.height);
   for (int& tile : tiles) {
     tile = int(in.u32());
     if (tile < 0 || tile >= count) throw std::runtime_error("MPI: a message names no tile");
     const PixelRect r = tileRect(job, tile);
-    for (int y = r.y0; y < r.y1; ++y)
-      for (int x = r.x0; x < r.x1; ++x) {
-        const size_t i = size_t(y) * size_t(job.width) + size_t(x);
-        film.sum[i].r = in.f32(), film.sum[i].g = in.f32(), film.sum[i].b = in.f32();
-        film.samples[i] = in.u32();
-      }
+    const size_t n = size_t(r.x1 - r.x0);
+    for (int y = r.y0; y < r.y1; ++y) {
+      if (in.at + 4 * n > in.words.size()) throw std::runtime_error("MPI: a message ended early");
+      const size_t i = size_t(y) * size_t(job.width) + size_t(r.x0);
+      std::memcpy(static_cast<void*>(&film.sum[i]), &in.words[in.at], n * sizeof(Rgb));
+      std::memcpy(&film.samples[i], &in.words[in.at + 3 * n], n * sizeof(uint32_t));
+      in.at += 4 * n;
+    }
   }
   return tiles;
 }
@@ -124,7 +147,7 @@ class Poller {
   }
 
  private:
-  static constexpr std::chrono::microseconds kShortest{50}, kLongest{2000};
+  static constexpr std::chrono::microseconds kShortest{250}, kLongest{2000};
   int source_;
   std::chrono::microseconds sleep_ = kShortest;
 };
@@ -162,7 +185,8 @@ TileDealer::TileDealer(const MpiWorld& world, const Camera& camera, const Integr
       progress_(progress),
       stop_(stop),
       interrupt_(interrupt),
-      tiles_(tilesOf(job)) {}
+      tiles_(tilesOf(job)),
+      secondsPerSample_(size_t(world.size()), 0.0) {}
 
 TileDealer::~TileDealer() = default;
 
@@ -185,8 +209,13 @@ void TileDealer::deal(int rank, uint32_t end, int threads) {
     std::lock_guard lock(queueMutex_);
     left = queue_.size();
   }
-  const size_t count = std::max<size_t>(
-      1, std::min<size_t>(2 * size_t(threads), left / (2 * size_t(world_.size()))));
+  // Two tiles a thread until the rank's speed is known; then kBatchSeconds' worth. Fewer near
+  // the pass's end, so that the last tiles are spread.
+  size_t count = 2 * size_t(threads);
+  const double perTile = secondsPerSample_[size_t(rank)] * TileSet::kTile * TileSet::kTile *
+                         double(end - std::min(end, passStart_));
+  if (perTile > 0) count = size_t(std::clamp(kBatchSeconds / perTile, 1.0, 64.0 * threads));
+  count = std::max<size_t>(1, std::min(count, left / (2 * size_t(world_.size()))));
   const std::vector<int> batch = take(count);
   if (batch.empty()) {
     waiting_.push_back({rank, threads});
@@ -213,7 +242,8 @@ void TileDealer::completeSends(bool wait) {
   });
 }
 
-RayCounts TileDealer::pass(uint32_t end) {
+PassResult TileDealer::pass(uint32_t end) {
+  double dealing = 0;  // wall seconds on messages: with a transfer's wait, unlike the CPU time
   {
     std::lock_guard lock(queueMutex_);
     queue_.assign(tiles_.rbegin(), tiles_.rend());  // dealt in row-major order
@@ -221,10 +251,15 @@ RayCounts TileDealer::pass(uint32_t end) {
   // Rank 0's own workers take from the same queue.
   RayCounts total, local;
   std::atomic<bool> localDone{false};
+  std::atomic<int64_t> localDoneAt{0};  // steady_clock ticks
   std::thread own([&] {
-    const size_t count = 2 * size_t(std::max(1, job_.threads));
-    for (std::vector<int> batch; !(batch = take(count)).empty();)
-      local += renderTiles(camera_, integrator_, job_, film_, batch, end, progress_);
+    withWorkers(job_.threads, [&] {
+      const RenderJob inArena = withinArena(job_);
+      const size_t count = 2 * size_t(std::max(1, job_.threads));
+      for (std::vector<int> batch; !(batch = take(count)).empty();)
+        local += renderTiles(camera_, integrator_, inArena, film_, batch, end, progress_);
+    });
+    localDoneAt = std::chrono::steady_clock::now().time_since_epoch().count();
     localDone = true;
   });
   std::vector<Waiting> waiting;
@@ -245,7 +280,8 @@ RayCounts TileDealer::pass(uint32_t end) {
     completeSends(false);
     MPI_Status status;
     if (!poller.poll(status)) continue;
-    const auto handling = Clock::now();
+    const uint64_t handling = threadCpuNanoseconds();
+    const auto handlingStart = Clock::now();
     const std::vector<uint32_t> message = receive(status);
     Reader in{message};
     const int threads = int(in.u32());
@@ -255,6 +291,9 @@ RayCounts TileDealer::pass(uint32_t end) {
       total += unpackCounts(in);
       const uint64_t added = in.u64();
       overhead_.othersSeconds += double(in.u64()) * 1e-9;
+      overhead_.othersIdleSeconds += double(in.u64()) * 1e-9;
+      const double rendering = double(in.u64()) * 1e-9;
+      if (added > 0) secondsPerSample_[size_t(status.MPI_SOURCE)] = rendering / double(added);
       inFlight_ -= unpackTiles(in, job_, film_).size();
       if (progress_) progress_->samplesDone += added;
       if (signal && !stop_) {
@@ -263,11 +302,16 @@ RayCounts TileDealer::pass(uint32_t end) {
       }
     }
     deal(status.MPI_SOURCE, end, threads);  // a result asks for the next batch
-    overhead_.rank0Seconds += std::chrono::duration<double>(Clock::now() - handling).count();
+    overhead_.rank0Seconds += double(threadCpuNanoseconds() - handling) * 1e-9;
+    dealing += std::chrono::duration<double>(Clock::now() - handlingStart).count();
   }
   own.join();
+  passStart_ = end;
+  overhead_.rank0IdleSeconds += std::chrono::duration<double>(Clock::now().time_since_epoch() -
+                                                              Clock::duration(localDoneAt.load()))
+                                    .count();
   total += local;
-  return total;
+  return {total, dealing};
 }
 
 bool TileDealer::finish() {
@@ -288,6 +332,81 @@ bool TileDealer::finish() {
   return true;
 }
 
+namespace {
+
+// Renders the batches of one rank on a thread of its own, in one arena of job.threads workers for
+// the whole render (an arena a batch cost a 1-thread rank several per cent: a batch of a
+// one-sample pass is about a millisecond), while the main thread keeps MPI going.
+class BatchRenderer {
+ public:
+  BatchRenderer(const Camera& camera, const Integrator& integrator, const RenderJob& job,
+                Film& film)
+      : camera_(camera), integrator_(integrator), job_(job), film_(film), thread_([this] {
+          run();
+        }) {}
+  ~BatchRenderer() {
+    {
+      std::lock_guard lock(mutex_);
+      quit_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+
+  void start(std::vector<int> tiles, uint32_t end) {
+    {
+      std::lock_guard lock(mutex_);
+      tiles_ = std::move(tiles), end_ = end, busy_ = true;
+    }
+    changed_.notify_all();
+  }
+  // Waits at most `timeout` for the batch; true once it is rendered.
+  bool waitFor(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return !busy_; });
+  }
+  void wait() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return !busy_; });
+  }
+  const std::vector<int>& tiles() const { return tiles_; }
+  const RayCounts& counts() const { return counts_; }
+  uint64_t added() const { return added_; }
+
+ private:
+  void run() {
+    withWorkers(job_.threads, [&] {
+      const RenderJob inArena = withinArena(job_);
+      for (std::unique_lock lock(mutex_);;) {
+        changed_.wait(lock, [&] { return quit_ || busy_; });
+        if (quit_) return;
+        lock.unlock();
+        RenderProgress done;
+        const RayCounts counts =
+            renderTiles(camera_, integrator_, inArena, film_, tiles_, end_, &done);
+        lock.lock();
+        counts_ = counts, added_ = done.samplesDone, busy_ = false;
+        changed_.notify_all();
+      }
+    });
+  }
+
+  const Camera& camera_;
+  const Integrator& integrator_;
+  const RenderJob& job_;
+  Film& film_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<int> tiles_;
+  uint32_t end_ = 0;
+  bool busy_ = false, quit_ = false;
+  RayCounts counts_;
+  uint64_t added_ = 0;
+  std::thread thread_;  // last: it starts once the rest is ready
+};
+
+}  // namespace
+
 void serveTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
                 const std::function<int()>& signal) {
   Film film(job.width, job.height);
@@ -301,41 +420,48 @@ void serveTiles(const Camera& camera, const Integrator& integrator, const Render
   MPI_Request sending = MPI_REQUEST_NULL;
   Poller poller(0);
   using Clock = std::chrono::steady_clock;
-  uint64_t messaging = 0;  // nanoseconds: receiving and unpacking a batch, packing its result
+  // CPU nanoseconds of this thread receiving and unpacking a batch and packing its result.
+  uint64_t messaging = 0;
   auto since = [](Clock::time_point t) {
     return uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t).count());
   };
+  uint64_t waiting = 0;  // nanoseconds with no batch to render
+  auto idleSince = Clock::now();
+  BatchRenderer renderer(camera, integrator, job, film);
   for (int open = kAsked; open > 0;) {
     MPI_Status status;
     if (!poller.poll(status)) continue;
-    const auto received = Clock::now();
+    const uint64_t received = threadCpuNanoseconds();
+    waiting += since(idleSince);
     const std::vector<uint32_t> message = receive(status);
     --open;
     if (status.MPI_TAG == kDone) continue;
     Reader in{message};
     const uint32_t end = in.u32();
-    const std::vector<int> tiles = unpackTiles(in, job, film);
-    messaging += since(received);
-    RenderProgress done;
-    auto rendering = std::async(std::launch::async, [&] {
-      return renderTiles(camera, integrator, job, film, tiles, end, &done);
-    });
+    renderer.start(unpackTiles(in, job, film), end);
+    const auto renderStart = Clock::now();
+    messaging += threadCpuNanoseconds() - received;
     for (int sent = 0; !sent;) {
       MPI_Test(&sending, &sent, MPI_STATUS_IGNORE);
-      if (!sent) rendering.wait_for(std::chrono::milliseconds(1));
+      if (!sent) renderer.waitFor(std::chrono::milliseconds(1));
     }
-    const RayCounts counts = rendering.get();
-    const auto packing = Clock::now();
+    renderer.wait();
+    const uint64_t rendering = since(renderStart);
+    const uint64_t packing = threadCpuNanoseconds();
     result = Writer{};
     result.u32(threads);
     result.u32(job.cancel && *job.cancel ? uint32_t(std::max(1, signal())) : 0);
-    packCounts(result, counts);
-    result.u64(done.samplesDone);
+    packCounts(result, renderer.counts());
+    result.u64(renderer.added());
     result.u64(messaging);
-    packTiles(result, job, film, tiles);
+    result.u64(waiting);
+    result.u64(rendering);
+    waiting = 0;
+    packTiles(result, job, film, renderer.tiles());
     MPI_Isend(result.words.data(), int(result.words.size()), MPI_UINT32_T, 0, kResult,
               MPI_COMM_WORLD, &sending);
-    messaging = since(packing);  // reported with the next result
+    messaging = threadCpuNanoseconds() - packing;  // reported with the next result
+    idleSince = Clock::now();
     ++open;
   }
   MPI_Wait(&sending, MPI_STATUS_IGNORE);

@@ -26,17 +26,19 @@ class TileDealer {
              const std::atomic<bool>& interrupt);
   ~TileDealer();
 
-  // One pass (a PassFunction): every tile of the job up to `end` samples a pixel.
-  RayCounts pass(uint32_t end);
+  // One pass (a PassFunction): every tile of the job up to `end` samples a pixel; its fixed cost
+  // is the wall time rank 0 spent on the pass's messages.
+  PassResult pass(uint32_t end);
 
   // Tells every other rank the render is over. False when some rank's tiles never came back
   // after a stop (a rank died): the ranks are then past an orderly end (MPI_Abort them).
   bool finish();
 
-  // What dealing cost: CPU seconds spent on messages (receiving, packing, unpacking, sending)
-  // by rank 0 and by the other ranks together, the messages, and the tiles dealt.
+  // What dealing cost: CPU seconds (of the threads doing it) spent on messages (receiving, packing,
+  // unpacking, sending) by rank 0 and by the other ranks together; the seconds rank 0's workers and
+  // the other ranks (together) waited for tiles; the messages, and the tiles dealt.
   struct Overhead {
-    double rank0Seconds = 0, othersSeconds = 0;
+    double rank0Seconds = 0, othersSeconds = 0, rank0IdleSeconds = 0, othersIdleSeconds = 0;
     uint64_t messages = 0, tiles = 0;
   };
   const Overhead& overhead() const { return overhead_; }
@@ -71,6 +73,8 @@ class TileDealer {
   std::vector<std::unique_ptr<Send>> sends_;  // batches on their way
   bool lost_ = false;
   Overhead overhead_;
+  std::vector<double> secondsPerSample_;  // each rank's last batch: seconds a pixel sample
+  uint32_t passStart_ = 0;                // the samples a pixel had before this pass
   int interruptedRank_ = -1, interruptSignal_ = 0;
 };
 

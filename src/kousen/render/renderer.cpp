@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 
 #include "kousen/math/hash.h"
@@ -95,12 +96,21 @@ RayCounts renderPasses(const RenderJob& job, Film& film, RenderProgress* progres
   for (uint32_t s = first; s < uint32_t(job.spp) && !cancelled();) {
     const uint32_t end = std::min(uint32_t(job.spp), s + step);
     const auto passStart = std::chrono::steady_clock::now();
-    total += pass(end);
+    const PassResult done = pass(end);
+    total += done.rays;
     if (job.afterPass) job.afterPass(film);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - passStart).count();
-    if (seconds < 0.25) step *= 2;
-    if (seconds > 1.0 && step > 1) step /= 2;
+    // At 4K over 256 MPI ranks, moving the 32,400 tiles once takes rank 0 about 0.2 s a pass,
+    // longer than a one-sample pass takes: the passes grow, in proportion, until that is small.
+    const double fixedShare = seconds > 0 ? done.fixedSeconds / seconds : 0;
+    if (fixedShare > 0.05)
+      step = uint32_t(std::min(std::ceil(double(step) * std::clamp(fixedShare / 0.05, 2.0, 64.0)),
+                               double(job.spp)));
+    else if (seconds < 0.25)
+      step *= 2;
+    else if (seconds > 1.0 && fixedShare < 0.02 && step > 1)
+      step /= 2;
     s = end;
     if (job.timeLimit > 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - renderStart).count() >=
@@ -114,7 +124,7 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
                  Film& film, RenderProgress* progress) {
   const std::vector<int> tiles = tilesOf(job);
   return renderPasses(job, film, progress, [&](uint32_t end) {
-    return renderTiles(camera, integrator, job, film, tiles, end, progress);
+    return PassResult{renderTiles(camera, integrator, job, film, tiles, end, progress)};
   });
 }
 

@@ -73,14 +73,22 @@ RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const 
                       Film& film, std::span<const int> tiles, uint32_t end,
                       RenderProgress* progress = nullptr);
 
+// What a pass cost besides its samples: seconds that do not grow with the samples a pass takes
+// (dealing tiles to MPI ranks: rank 0 receiving, packing and sending every tile once a pass).
+struct PassResult {
+  RayCounts rays;
+  double fixedSeconds = 0;
+};
+
 // Carries out one pass: every tile of the job up to `end` samples a pixel. Locally that is
 // renderTiles over tilesOf(job); spread over MPI ranks it is distributed/tile_dealer.h.
-using PassFunction = std::function<RayCounts(uint32_t end)>;
+using PassFunction = std::function<PassResult(uint32_t end)>;
 
 // Adds samples to `film` (already holding some, when resuming) until every pixel has job.spp,
 // in passes, each taking every pixel up to the next few samples: long enough that the barrier
-// between passes costs little, short enough (about a second) for checkpoints, previews and the
-// time budget to act between them.
+// between passes, and a pass's fixed cost, cost little (a fixed cost past 5 % of the pass grows
+// the next in proportion), short enough (about a second, when the fixed cost allows) for
+// checkpoints, previews and the time budget to act between them.
 RayCounts renderPasses(const RenderJob& job, Film& film, RenderProgress* progress,
                        const PassFunction& pass);
 
