@@ -46,6 +46,7 @@ add_library(kousen_core
   kousen/scene/ply_reader.cpp
   kousen/scene/gltf_reader.cpp
   kousen/scene/mesh_file.cpp
+  kousen/scene/overrides.cpp
   kousen/scene/scene_loader.cpp
   kousen/render/whitted.cpp
   kousen/render/path.cpp

@@ -116,6 +116,58 @@ TEST(Cli, CommandLineOverridesTheScene) {
   EXPECT_TRUE(again.pixels == base.pixels);  // same seed, any thread count: same image
 }
 
+// -D sets any scene value by its JSON path, in every format, and a Mitsuba scene's $parameters;
+// the render is the one of the edited file. A path that leads nowhere is exit 2 naming it.
+TEST(Cli, OverridesSetSceneValuesByTheirPath) {
+  const std::string dir = KOUSEN_SOURCE_DIR "/scenes/";
+  const std::string small = " --width 24 --height 18 -q -o ";
+  const fs::path a = temp("kousen-set-a.pfm"), b = temp("kousen-set-b.pfm");
+  auto same = [&](const std::string& first, const std::string& second) {
+    const CliRun r1 = kousen(first + small + a.string()), r2 = kousen(second + small + b.string());
+    ASSERT_EQ(r1.status, 0) << r1.err;
+    ASSERT_EQ(r2.status, 0) << r2.err;
+    EXPECT_EQ(readFile(a), readFile(b)) << first << " | " << second;
+  };
+  // The edited file.
+  nlohmann::json edited;
+  std::ifstream(dir + "lecture/08-ray-tree.json") >> edited;
+  edited["camera"]["fov"] = 30;
+  edited["objects"][1]["material"] = "mirror";
+  const fs::path file = temp("kousen-set-edited.json");
+  std::ofstream(file) << edited.dump();
+  same(
+      "render " + dir + "lecture/08-ray-tree.json -D camera.fov=30 -D 'objects[1].material=mirror'",
+      "render " + file.string());
+  same("render " + dir + "lecture/08-ray-tree.json -D image.spp=2",
+       "render " + dir + "lecture/08-ray-tree.json --spp 2");
+  same("render " + dir + "pbrt/spheres.pbrt -D image.spp=2",
+       "render " + dir + "pbrt/spheres.pbrt --spp 2");
+  same("render " + dir + "mitsuba/spheres.xml -D spp=2",
+       "render " + dir + "mitsuba/spheres.xml --spp 2");
+  auto refused = [&](const std::string& args, const std::string& why) {
+    const CliRun r = kousen("render " + args + small + a.string());
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+  };
+  refused(dir + "lecture/08-ray-tree.json -D camera.fvo=30",
+          "unknown key 'fvo' (did you mean 'fov'?)");
+  refused(dir + "lecture/08-ray-tree.json -D 'objects[99].radius=1'",
+          "-D objects[99].radius: 'objects' has");
+  refused(dir + "lecture/08-ray-tree.json -D fov", "-D fov: expected PATH=VALUE");
+  refused(dir + "mitsuba/spheres.xml -D spq=2",
+          "-D spq: unknown parameter 'spq' (did you mean 'spp'?)");
+  // Other -D values are another scene to a checkpoint.
+  const fs::path ckpt = temp("kousen-set.ckpt");
+  const std::string scene = "render " + dir + "lecture/08-ray-tree.json";
+  ASSERT_EQ(
+      kousen(scene + " -D camera.fov=30 --checkpoint " + ckpt.string() + small + a.string()).status,
+      0);
+  EXPECT_EQ(
+      kousen(scene + " -D camera.fov=30 --resume " + ckpt.string() + small + a.string()).status, 0);
+  EXPECT_EQ(
+      kousen(scene + " -D camera.fov=31 --resume " + ckpt.string() + small + a.string()).status, 2);
+}
+
 TEST(Cli, ExponentialRayTreeIsCutAndReported) {
   // Glass that also mirrors perfectly, inside a mirror ball, depth 1000, no weight cutoff:
   // 2^1000 branches unless the per-camera-ray budget stops it.

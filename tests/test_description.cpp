@@ -10,6 +10,7 @@
 
 #include "kousen/scene/json_reader.h"
 #include "kousen/scene/json_writer.h"
+#include "kousen/scene/overrides.h"
 #include "kousen/scene/scene_loader.h"
 #include "kousen/scene/validate.h"
 #include "kousen/util/error.h"
@@ -185,6 +186,37 @@ TEST(Description, CylinderDiskAndBoxBuildWhereTheirKeysSay) {
   EXPECT_EQ(message(R"({"type": "disk", "center": [0, 0, 0], "normal": [0, 0, 0], "radius": 1,
                         "material": {}})"),
             "bad.json: objects[0].normal: must not be the zero vector");
+}
+
+// -D path=value: keys made on the way, indices checked, the value read as JSON or else a string.
+TEST(Overrides, SetAValueByItsPath) {
+  nlohmann::json scene = nlohmann::json::parse(
+      R"({"camera": {"fov": 40}, "objects": [{"type": "sphere", "radius": 1}]})");
+  applyOverride(scene, parseOverride("camera.fov=30"), "s.json");
+  applyOverride(scene, parseOverride("objects[0].material.roughness=0.25"), "s.json");
+  applyOverride(scene, parseOverride("render.integrator=path"), "s.json");
+  applyOverride(scene, parseOverride("image={\"width\": 8, \"height\": 4}"), "s.json");
+  EXPECT_EQ(scene["camera"]["fov"], 30);
+  EXPECT_EQ(scene["objects"][0]["material"]["roughness"], 0.25);
+  EXPECT_EQ(scene["render"]["integrator"], "path");  // not JSON: a string
+  EXPECT_EQ(scene["image"]["height"], 4);
+  auto refused = [&](const std::string& argument, const std::string& why) {
+    try {
+      applyOverride(scene, parseOverride(argument), "s.json");
+      ADD_FAILURE() << argument << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused("objects[1].radius=2", "s.json: -D objects[1].radius: 'objects' has 1 element, no [1]");
+  refused("camera.fov.x=1", "'camera.fov' is number, not an object");
+  refused("camera[0]=1", "'camera' is not a list");
+  refused("objects[x]=1", "expected an index");
+  refused("camera..fov=1", "an empty key");
+  EXPECT_THROW(parseOverride("camera.fov"), InputError);
+  EXPECT_THROW(parseOverride("=3"), InputError);
+  EXPECT_TRUE(isParameterName("spp"));
+  EXPECT_FALSE(isParameterName("image.spp"));
 }
 
 TEST(Names, SuggestATypoOnly) {

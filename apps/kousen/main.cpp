@@ -91,6 +91,13 @@ int main(int argc, char** argv) {
       ->type_name("NAME=N")
       ->allow_extra_args(false);  // one value per --limit: the scene after it stays the scene
   render
+      ->add_option("-D,--set", o.overrides,
+                   "Set a scene value by its JSON path, the value read as JSON: -D camera.fov=30, "
+                   "-D objects[2].material.roughness=0.1; or a Mitsuba scene's $parameter: "
+                   "-D spp=64; repeatable")
+      ->type_name("PATH=VALUE")
+      ->allow_extra_args(false);
+  render
       ->add_option("--time", o.time,
                    "Render passes until this many seconds are used (up to --spp, or the spp "
                    "limit without it)")

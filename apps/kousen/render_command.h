@@ -16,11 +16,12 @@ struct RenderOptions {
   std::string aov;  // empty: colour
   std::string statsFile;
   std::string checkpoint, resume;
-  double checkpointEvery = 60;      // seconds
-  uint64_t maxMemory = 0;           // bytes; 0: half of the physical memory
-  std::vector<std::string> limits;  // "name=value" for Limits::set
-  double time = 0;                  // seconds; > 0: render passes until the time is used (--time)
-  double previewEvery = 0;          // seconds; > 0: rewrite the output with the image so far
+  double checkpointEvery = 60;         // seconds
+  uint64_t maxMemory = 0;              // bytes; 0: half of the physical memory
+  std::vector<std::string> limits;     // "name=value" for Limits::set
+  std::vector<std::string> overrides;  // "path=value": scene values set by -D
+  double time = 0;          // seconds; > 0: render passes until the time is used (--time)
+  double previewEvery = 0;  // seconds; > 0: rewrite the output with the image so far
   bool quiet = false;
   std::string part;    // "I/N": render the I-th of N parts into a .kpart (kousen merge)
   std::string pixels;  // "X0,Y0,X1,Y1": render and write only this window (rows from the top)

@@ -87,8 +87,10 @@ Scene loadForRender(const RenderOptions& o, const Limits& limits, bool warn) {
   if (o.maxDepth) sceneLimits.depth = any;
   std::vector<std::string> warnings;
   Scene scene;
+  std::vector<Override> overrides;
+  for (const std::string& argument : o.overrides) overrides.push_back(parseOverride(argument));
   withWorkers(o.threads, [&] {
-    scene = loadScene(o.scene, &warnings, sceneLimits, sceneFormatNamed(o.format));
+    scene = loadScene(o.scene, &warnings, sceneLimits, sceneFormatNamed(o.format), overrides);
   });
   for (const auto& w : warn ? warnings : std::vector<std::string>{})
     std::fprintf(stderr, "kousen: warning: %s\n", printable(w).c_str());

@@ -164,7 +164,6 @@ struct In {
       t.step = step;
     }
   }
-
 };
 
 std::pair<int, int> lineAndColumn(const std::string& text, size_t byte) {
@@ -188,10 +187,9 @@ SceneDescription readSceneJson(const nlohmann::json& json, const std::string& fi
   return d;
 }
 
-SceneDescription readSceneJson(const std::string& text, const std::string& fileName) {
-  nlohmann::json json;
+nlohmann::json parseSceneJson(const std::string& text, const std::string& fileName) {
   try {
-    json = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/false);
+    return nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/false);
   } catch (const nlohmann::json::exception& e) {
     // parse_error knows the byte; other errors (a number too large for a double) do not.
     const size_t byte = dynamic_cast<const nlohmann::json::parse_error*>(&e)
@@ -209,7 +207,10 @@ SceneDescription readSceneJson(const std::string& text, const std::string& fileN
     if (auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
     throw InputError(fmt::format("{}:{}:{}: JSON syntax error: {}", fileName, line, column, what));
   }
-  return readSceneJson(json, fileName);
+}
+
+SceneDescription readSceneJson(const std::string& text, const std::string& fileName) {
+  return readSceneJson(parseSceneJson(text, fileName), fileName);
 }
 
 }  // namespace kousen

@@ -12,6 +12,8 @@ namespace kousen {
 
 // Throws InputError "file:line:column: JSON syntax error: ..." for text that is not JSON.
 SceneDescription readSceneJson(const std::string& text, const std::string& fileName);
+// The text as JSON; a syntax error is an InputError with the file, line and column.
+nlohmann::json parseSceneJson(const std::string& text, const std::string& fileName);
 SceneDescription readSceneJson(const nlohmann::json& json, const std::string& fileName);
 
 }  // namespace kousen

@@ -15,6 +15,7 @@
 #include "kousen/scene/import_common.h"
 #include "kousen/scene/spectrum.h"
 #include "kousen/util/error.h"
+#include "kousen/util/names.h"
 
 namespace kousen {
 
@@ -47,8 +48,19 @@ struct XmlFile {
 
 class Importer {
  public:
-  Importer(fs::path root, std::vector<std::string>* warnings)
-      : root_(std::move(root)), warnings_(warnings) {}
+  Importer(fs::path root, std::vector<std::string>* warnings,
+           const std::map<std::string, std::string>& parameters)
+      : root_(std::move(root)), warnings_(warnings), defaults_(parameters) {}
+
+  // Every parameter set from outside is one the scene declares.
+  void checkParameters(const fs::path& file, const std::map<std::string, std::string>& parameters) {
+    std::vector<std::string_view> names(declared_.begin(), declared_.end());
+    for (const auto& [name, value] : parameters)
+      if (!declared_.count(name))
+        throw InputError(fmt::format("{}: -D {}: {}", file.string(), name,
+                                     names.empty() ? "the scene has no $parameters"
+                                                   : unknownNameMessage("parameter", name, names)));
+  }
 
   void parseFile(const fs::path& path, int depth) {
     if (depth > 32)
@@ -375,7 +387,9 @@ class Importer {
   void element(const Node& n, const XmlFile& f, int depth) {
     const std::string tag = n.name();
     if (tag == "default") {
+      // The first default of a name holds (one set by -D comes before all).
       defaults_.emplace(n.attribute("name").as_string(), n.attribute("value").as_string());
+      declared_.insert(n.attribute("name").as_string());
     } else if (tag == "include") {
       parseFile(resolve(f, n, attribute(f, n, "filename")), depth + 1);
     } else if (tag == "path") {
@@ -802,6 +816,7 @@ class Importer {
   std::vector<std::string>* warnings_;
   std::vector<std::unique_ptr<XmlFile>> files_;
   std::map<std::string, std::string> defaults_;
+  std::set<std::string> declared_;  // the names of <default> elements
   std::map<std::string, MaterialDesc> bsdfs_;
   std::map<std::string, TextureDesc> textures_;
   std::map<std::string, Vec3> areaEmitters_;
@@ -822,9 +837,11 @@ class Importer {
 
 }  // namespace
 
-SceneDescription importMitsuba(const fs::path& file, std::vector<std::string>* warnings) {
-  Importer importer(file.parent_path(), warnings);
+SceneDescription importMitsuba(const fs::path& file, std::vector<std::string>* warnings,
+                               const std::map<std::string, std::string>& parameters) {
+  Importer importer(file.parent_path(), warnings, parameters);
   importer.parseFile(file, 0);
+  importer.checkParameters(file, parameters);
   return importer.result(file);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,10 @@ namespace kousen {
 // paths in the result are relative to the XML file's folder. Unsupported constructs stand in
 // with one warning each naming the element and line; what cannot stand in (malformed XML, a
 // missing mesh, an undefined reference) throws InputError naming the file and line.
+// `parameters` replace the defaults of $parameters (kousen render -D spp=64); one the scene does
+// not declare is an InputError naming it, with the scene's parameters.
 SceneDescription importMitsuba(const std::filesystem::path& file,
-                               std::vector<std::string>* warnings);
+                               std::vector<std::string>* warnings,
+                               const std::map<std::string, std::string>& parameters = {});
 
 }  // namespace kousen

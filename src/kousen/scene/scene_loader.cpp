@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "kousen/scene/builder.h"
 #include "kousen/scene/json_reader.h"
+#include "kousen/scene/json_writer.h"
 #include "kousen/scene/mitsuba_import.h"
 #include "kousen/scene/pbrt_import.h"
 #include "kousen/scene/validate.h"
@@ -48,17 +50,37 @@ SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat request
   return SceneFormat::kKousen;
 }
 
+namespace {
+
+// An imported scene with path overrides: through its JSON form, read back as a Kousen scene's
+// (the same values: `kousen convert` is tested to render the same image), keeping its sources.
+SceneDescription overridden(SceneDescription d, const std::vector<Override>& overrides,
+                            const std::filesystem::path& file) {
+  if (overrides.empty()) return d;
+  nlohmann::json json = writeSceneJson(d);
+  for (const Override& o : overrides) applyOverride(json, o, file.string());
+  SceneDescription result = readSceneJson(json, file.string());
+  result.sources = std::move(d.sources);
+  return result;
+}
+
+}  // namespace
+
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
-                const Limits& limits, SceneFormat format) {
-  switch (sceneFormatOf(file, format)) {
-    case SceneFormat::kPbrt:
-      return loadSceneFromDescription(importPbrt(file, warnings), file.parent_path(), warnings,
-                                      limits);
-    case SceneFormat::kMitsuba:
-      return loadSceneFromDescription(importMitsuba(file, warnings), file.parent_path(), warnings,
-                                      limits);
-    default:
-      break;
+                const Limits& limits, SceneFormat format, const std::vector<Override>& overrides) {
+  const SceneFormat f = sceneFormatOf(file, format);
+  if (f == SceneFormat::kPbrt || f == SceneFormat::kMitsuba) {
+    std::map<std::string, std::string> parameters;
+    std::vector<Override> paths;
+    for (const Override& o : overrides)
+      if (f == SceneFormat::kMitsuba && isParameterName(o.path))
+        parameters[o.path] = o.value;
+      else
+        paths.push_back(o);
+    SceneDescription d = f == SceneFormat::kPbrt ? importPbrt(file, warnings)
+                                                 : importMitsuba(file, warnings, parameters);
+    return loadSceneFromDescription(overridden(std::move(d), paths, file), file.parent_path(),
+                                    warnings, limits);
   }
   checkReadableFile(file, "scene");
   std::ifstream in(file, std::ios::binary);
@@ -66,7 +88,9 @@ Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* war
   buffer << in.rdbuf();
   std::string text = buffer.str();
   if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte order mark
-  SceneDescription d = readSceneJson(text, file.string());
+  nlohmann::json json = parseSceneJson(text, file.string());
+  for (const Override& o : overrides) applyOverride(json, o, file.string());
+  SceneDescription d = readSceneJson(json, file.string());
   d.sources.push_back(file);
   return loadSceneFromDescription(d, file.parent_path(), warnings, limits);
 }

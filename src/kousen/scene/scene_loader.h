@@ -8,6 +8,7 @@
 
 #include "kousen/scene/description.h"
 #include "kousen/scene/limits.h"
+#include "kousen/scene/overrides.h"
 #include "kousen/scene/scene.h"
 
 namespace kousen {
@@ -35,8 +36,12 @@ SceneFormat sceneFormatOf(const std::filesystem::path& file, SceneFormat request
 // "auto", "kousen", "pbrt" or "mitsuba" (the --format option); InputError for anything else.
 SceneFormat sceneFormatNamed(const std::string& name);
 
+// `overrides` (kousen render -D) set values by their JSON path, in a Kousen scene's JSON or in
+// the JSON form of an imported one (docs/scene-format.md); a single name that is one of a
+// Mitsuba scene's $parameters sets that parameter.
 Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* warnings,
-                const Limits& limits = {}, SceneFormat format = SceneFormat::kAuto);
+                const Limits& limits = {}, SceneFormat format = SceneFormat::kAuto,
+                const std::vector<Override>& overrides = {});
 
 // The same from text in memory; relative mesh paths resolve against `baseDir`.
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
