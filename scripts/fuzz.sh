@@ -9,8 +9,10 @@ seconds=${1:-20}
 shift || true
 targets=${*:-scene obj ply gltf rays image pbrt mitsuba}
 ./scripts/setup.sh
+# Without MPI: the readers need none, and so CI builds kousen without Open MPI too.
 CC=clang CXX=clang++ KOUSEN_BUILD_DIR=build-fuzz ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DKOUSEN_FUZZ=ON -DKOUSEN_SANITIZE=address,undefined -DKOUSEN_BUILD_TESTS=OFF -DKOUSEN_BUILD_BENCH=OFF
+  -DKOUSEN_FUZZ=ON -DKOUSEN_SANITIZE=address,undefined -DKOUSEN_BUILD_TESTS=OFF -DKOUSEN_BUILD_BENCH=OFF \
+  -DKOUSEN_MPI=OFF
 mkdir -p build-fuzz/crashes
 seed() {  # target -> seed corpus folder
   local dir=build-fuzz/seeds/$1

@@ -176,13 +176,14 @@ void checkRanksAgree(const MpiWorld& world, const std::string& files) {
 
 int runRender(const RenderOptions& options, const MpiWorld* world) {
   RenderOptions o = options;
-  const bool worker = world && world->rank() > 0;
 #if KOUSEN_HAVE_MPI
+  const bool worker = world && world->rank() > 0;
   // Ranks sharing a node share its cores.
   if (world && o.threads == 0) o.threads = std::max(1, workerCount(0) / world->localSize());
   const std::string who =
       world && world->size() > 1 ? fmt::format("rank {} ({}): ", world->rank(), world->host()) : "";
 #else
+  const bool worker = false;  // without MPI there is no other rank (and `world` is null)
   const std::string who;
 #endif
   return withExitStatus(who, [&] {
@@ -256,8 +257,10 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
 
     RenderProgress progress;
     int interruptedRank = -1, rankSignal = 0;  // another rank's signal that stopped the render
-    bool ranksLost = false;                    // tiles at other ranks never came back
-    nlohmann::json distributed;                // what dealing tiles to ranks cost (--stats)
+#if KOUSEN_HAVE_MPI
+    bool ranksLost = false;  // tiles at other ranks never came back
+#endif
+    nlohmann::json distributed;  // what dealing tiles to ranks cost (--stats)
     const auto start = std::chrono::steady_clock::now();
     RenderResult result;
     {
