@@ -54,6 +54,7 @@ add_library(kousen_core
   kousen/sampling/sampler.cpp
   kousen/sampling/filter.cpp
   kousen/render/renderer.cpp
+  kousen/render/scene_render.cpp
   kousen/render/film.cpp
   kousen/render/checkpoint.cpp
   kousen/render/part_file.cpp

@@ -202,16 +202,11 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     const RenderSettings& s = scene.settings;
 
     InterruptGuard interrupts;
-    RenderJob job{.width = s.width,
-                  .height = s.height,
-                  .spp = s.spp,
-                  .seed = s.seed,
-                  .threads = workerCount(o.threads),
-                  .filter = s.filter,
-                  .motionBlur = scene.hasMotion,
-                  .timeLimit = o.time,
-                  .cancel = &interrupts.requested(),
-                  .tiles = part.value_or(TileSet{})};
+    RenderJob job = jobFor(scene);
+    job.threads = workerCount(o.threads);
+    job.timeLimit = o.time;
+    job.cancel = &interrupts.requested();
+    job.tiles = part.value_or(TileSet{});
     applyWindow(o, s.width, s.height, job.tiles);
     const TileSet& w = job.tiles;
     const bool windowed = !o.pixels.empty();

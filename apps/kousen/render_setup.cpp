@@ -7,8 +7,6 @@
 #include <limits>
 
 #include "kousen/image/image_io.h"
-#include "kousen/render/path.h"
-#include "kousen/render/whitted.h"
 #include "kousen/scene/scene_loader.h"
 #include "kousen/util/error.h"
 #include "kousen/util/parallel.h"
@@ -106,13 +104,6 @@ Scene loadForRender(const RenderOptions& o, const Limits& limits, bool warn) {
                                  o.scene, s.width, s.height, limits.resolution,
                                  Limits::hint("resolution")));
   return scene;
-}
-
-std::unique_ptr<Integrator> integratorFor(const Scene& scene, std::optional<Aov> aov) {
-  if (aov) return std::make_unique<AovIntegrator>(scene, *aov);
-  if (scene.settings.integrator == IntegratorKind::kPath)
-    return std::make_unique<PathIntegrator>(scene);
-  return std::make_unique<WhittedIntegrator>(scene);
 }
 
 void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget) {

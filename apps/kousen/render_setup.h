@@ -1,7 +1,7 @@
 #pragma once
 // What a render needs before it starts, each decided once: the limits the options and the scene
 // must obey, the scene with the command line's settings over its own, the integrator, and
-// whether the images and the geometry fit in memory.
+// whether the images and the geometry fit in memory (the integrator: render/scene_render.h).
 
 #include <cstdint>
 #include <filesystem>
@@ -11,6 +11,7 @@
 #include "kousen/render/aov.h"
 #include "kousen/render/integrator.h"
 #include "kousen/render/renderer.h"
+#include "kousen/render/scene_render.h"
 #include "kousen/scene/limits.h"
 #include "kousen/scene/scene.h"
 #include "render_command.h"
@@ -37,9 +38,6 @@ Limits renderLimits(const RenderOptions& o);
 // line replaces is not held against a limit. Without `warn` the warnings are not printed (the
 // other ranks of an MPI render: rank 0 prints them).
 Scene loadForRender(const RenderOptions& o, const Limits& limits, bool warn = true);
-
-// The AOV's integrator when one is asked for, else the scene's.
-std::unique_ptr<Integrator> integratorFor(const Scene& scene, std::optional<Aov> aov);
 
 // Refuses (InputError) a render whose film, images and geometry would pass the memory limit.
 void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget);
