@@ -15,6 +15,7 @@ set(KOUSEN_SANITIZE "" CACHE STRING "Build with these sanitizers, e.g. address,u
 option(KOUSEN_BUILD_TESTS "Build the test suite" ON)
 option(KOUSEN_BUILD_BENCH "Build the benchmarks" ON)
 option(KOUSEN_MPI "Render across MPI ranks (mpirun -np N kousen render) when Open MPI is found" ON)
+option(KOUSEN_PYTHON "Build the Python module (import kousen) when pybind11 is found" ON)
 option(KOUSEN_FUZZ "Build the libFuzzer targets (clang; with KOUSEN_SANITIZE=address,undefined)" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -58,6 +59,15 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps)
+# Not in sanitizer builds: a sanitized module cannot load into an uninstrumented Python.
+if(KOUSEN_PYTHON AND NOT KOUSEN_SANITIZE)
+  # The module links the core in: position-independent, without semantic interposition so
+  # that GCC still inlines the core's own calls (the renderer's speed is unchanged:
+  # docs/performance.md).
+  set_target_properties(kousen_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(kousen_core PRIVATE -fno-semantic-interposition)
+  add_subdirectory(python)
+endif()
 
 if(KOUSEN_BUILD_TESTS)
   enable_testing()

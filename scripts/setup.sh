@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libcli11-dev libfmt-dev
   libtbb-dev libopenexr-dev libpng-dev libjpeg-dev libpugixml-dev
   libopenmpi-dev openmpi-bin  # mpirun -np N kousen render (docs/distributed.md)
+  pybind11-dev python3-dev python3-numpy python3-pytest  # import kousen (docs/python.md)
   colord-data  # the CIE 1931 colour-matching functions (cmake/cie1931.cmake)
   clang-format
   clang libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (part of CI)

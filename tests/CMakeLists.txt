@@ -65,5 +65,13 @@ target_compile_definitions(kousen_mpi_tests PRIVATE
 add_dependencies(kousen_mpi_tests kousen)
 gtest_discover_tests(kousen_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
+# The Python module's tests (pytest), with the interpreter it was built for.
+if(TARGET kousen_python)
+  add_test(NAME Python.Module COMMAND ${KOUSEN_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${KOUSEN_PYTHON_MODULE_DIR};KOUSEN_BINARY=$<TARGET_FILE:kousen>")
+endif()
+
 # The folders of src/kousen include only downward (docs/architecture.md, "Layers").
 add_test(NAME Layers.IncludesPointOnlyDown COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers.sh)

@@ -1,0 +1,180 @@
+"""The Python module: every format loads and renders, the image is the CLI's bit for bit, errors
+carry the CLI's messages, bad arrays are ValueErrors, Ctrl-C stops a render, renders neither leak
+nor interfere across threads, and the tracer answers rays."""
+
+import json
+import os
+import signal
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import kousen
+
+ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
+SCENES = os.path.join(ROOT, "scenes")
+BINARY = os.environ.get("KOUSEN_BINARY", os.path.join(ROOT, "build", "kousen"))
+SMALL = {"image.width": 32, "image.height": 24}
+
+
+def scene(*parts):
+    return os.path.join(SCENES, *parts)
+
+
+@pytest.mark.parametrize("path", ["lecture/08-ray-tree.json", "cornell-box-path.json",
+                                  "pbrt/spheres.pbrt", "mitsuba/spheres.xml"])
+def test_every_format_loads_and_renders(path):
+    s = kousen.load(scene(path), **SMALL)
+    assert (s.width, s.height) == (32, 24)
+    image = s.render(spp=2)
+    assert image.shape == (24, 32, 3) and image.dtype == np.float32
+    assert np.isfinite(image).all() and (image >= 0).all() and image.max() > 0
+
+
+def cli_image(tmp_path, path, *args):
+    out = tmp_path / "cli.pfm"
+    subprocess.run([BINARY, "render", scene(path), "-q", "-o", str(out), *args], check=True)
+    return kousen.read_image(str(out))
+
+
+@pytest.mark.parametrize("path", ["lecture/08-ray-tree.json", "cornell-box-path.json",
+                                  "mitsuba/spheres.xml"])
+def test_the_image_is_the_clis_bit_for_bit(tmp_path, path):
+    cli = cli_image(tmp_path, path, "-D", "image.width=32", "-D", "image.height=24", "--spp", "3",
+                    "--seed", "7")
+    mine = kousen.load(scene(path), **SMALL).render(spp=3, seed=7, threads=2)
+    assert np.array_equal(mine, cli)
+    albedo = cli_image(tmp_path, path, "-D", "image.width=32", "-D", "image.height=24", "--spp",
+                       "2", "--aov", "albedo")
+    assert np.array_equal(kousen.load(scene(path), **SMALL).render(spp=2, aov="albedo"), albedo)
+
+
+def test_params_set_values_and_mitsuba_parameters():
+    narrow = kousen.load(scene("lecture/08-ray-tree.json"), **SMALL, **{"camera.fov": 20})
+    wide = kousen.load(scene("lecture/08-ray-tree.json"), **SMALL, **{"camera.fov": 70})
+    assert not np.array_equal(narrow.render(spp=1), wide.render(spp=1))
+    assert kousen.load(scene("mitsuba/spheres.xml"), spp=5).spp == 5
+
+
+def test_dicts_and_strings_load_with_their_base_dir():
+    with open(scene("cornell-box-path.json")) as f:
+        d = json.load(f)
+    d["image"].update(width=16, height=16)
+    from_dict = kousen.load_dict(d, base_dir=SCENES)
+    from_string = kousen.load_string(json.dumps(d), base_dir=SCENES)
+    assert np.array_equal(from_dict.render(spp=2), from_string.render(spp=2))
+    with pytest.raises(kousen.SceneError, match="cannot read mesh"):
+        kousen.load_dict(d)  # the mesh's path is relative to the scenes folder
+    with pytest.raises(ValueError, match="only json"):
+        kousen.load_string("Shape \"sphere\"", format="pbrt")
+
+
+def test_scene_errors_carry_the_clis_message(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"camera": {"eye": [0,0,5], "look_at": [0,0,0]}, "objects": ['
+                   '{"type": "sphere", "center": [0,0,0], "radius": -2, "material": {}}]}')
+    with pytest.raises(kousen.SceneError, match=r"bad.json: objects\[0\].radius: must be > 0"):
+        kousen.load(str(bad))
+    with pytest.raises(kousen.SceneError, match="did you mean 'fov'"):
+        kousen.load(scene("lecture/08-ray-tree.json"), **{"camera.fvo": 30})
+    with pytest.raises(kousen.SceneError, match="unknown parameter 'spq'"):
+        kousen.load(scene("mitsuba/spheres.xml"), spq=2)
+    with pytest.raises(kousen.SceneError):
+        kousen.load("/no/such/scene.json")
+    with pytest.raises(ValueError, match="unknown AOV 'albdo' \\(did you mean 'albedo'"):
+        kousen.load(scene("lecture/08-ray-tree.json"), **SMALL).render(aov="albdo")
+    assert issubclass(kousen.SceneError, ValueError)
+
+
+def test_bad_arrays_are_value_errors(tmp_path):
+    out = str(tmp_path / "x.pfm")
+    for bad in [np.zeros((4, 4), np.float32), np.zeros((4, 4, 4), np.float32),
+                np.zeros((4, 4, 3), np.int32), np.zeros((0, 4, 3), np.float32),
+                np.full((4, 4, 3), np.nan, np.float32)]:
+        with pytest.raises(ValueError):
+            kousen.write_image(bad, out)
+    with pytest.raises(ValueError):
+        kousen.compare(np.zeros((4, 4, 3)), np.zeros((4, 5, 3)))
+    image = np.random.default_rng(1).random((5, 6, 3))
+    kousen.write_image(image, out)
+    assert kousen.compare(kousen.read_image(out), image)["max_difference"] < 1e-6
+    with pytest.raises(ValueError):
+        kousen.load(scene("lecture/08-ray-tree.json")).render(spp=0)
+
+
+def test_keyboard_interrupt_stops_a_render_within_a_second():
+    s = kousen.load(scene("cornell-box-path.json"), **{"image.width": 128, "image.height": 128})
+    sent = []
+
+    def interrupt():
+        time.sleep(0.5)
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=interrupt).start()
+    with pytest.raises(KeyboardInterrupt):
+        s.render(spp=100000, threads=2)
+    assert time.monotonic() - sent[0] < 1.0
+    assert s.render(spp=1).shape == (128, 128, 3)  # the interpreter, and the scene, still work
+
+
+def rss_mib():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024
+
+
+def test_renders_in_a_loop_do_not_leak():
+    for _ in range(5):
+        kousen.load(scene("cornell-box-path.json"), **SMALL).render(spp=1)
+    before = rss_mib()
+    for _ in range(40):
+        kousen.load(scene("cornell-box-path.json"), **SMALL).render(spp=1)
+    assert rss_mib() - before < 20
+
+
+def test_two_threads_render_two_scenes():
+    a = kousen.load(scene("cornell-box-path.json"), **SMALL)
+    b = kousen.load(scene("lecture/08-ray-tree.json"), **SMALL)
+    alone = [a.render(spp=4), b.render(spp=4)]
+    results = [None, None]
+
+    def run(i, s):
+        results[i] = s.render(spp=4, threads=1)
+
+    threads = [threading.Thread(target=run, args=(i, s)) for i, s in enumerate([a, b])]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert np.array_equal(results[0], alone[0]) and np.array_equal(results[1], alone[1])
+
+
+def test_progress_reports_to_a_callable():
+    seen = []
+    kousen.load(scene("cornell-box-path.json"), **SMALL).render(
+        spp=2, progress=lambda done, total: seen.append((done, total)))
+    assert seen and seen[-1] == (32 * 24 * 2, 32 * 24 * 2)
+
+
+def test_trace_answers_rays():
+    mesh = kousen.load_mesh(scene("models", "lowpoly-sphere-smooth.obj"))
+    origins = np.array([[0, 0, 10], [0, 0, 10], [0, 0, 0]], np.float32)
+    directions = np.array([[0, 0, -1], [0, 0, 1], [1, 0, 0]], np.float32)
+    hits = kousen.trace(mesh, origins, directions)
+    assert hits["primitive"][0] >= 0 and 8 < hits["t"][0] < 10
+    assert hits["primitive"][1] == -1 and np.isinf(hits["t"][1])
+    assert hits["primitive"][2] >= 0  # from inside, out through the surface
+    blocked = kousen.trace(mesh, origins, directions, occluded=True)
+    assert list(blocked["primitive"] >= 0) == [True, False, True]
+    assert not kousen.trace(mesh, origins, directions, tmax=1)["primitive"][0] >= 0
+    for o, d in [(origins[:, :2], directions), (origins, directions[:2]),
+                 (origins.astype(np.int64), directions)]:
+        with pytest.raises(ValueError):
+            kousen.trace(mesh, o, d)
+    with pytest.raises(ValueError):
+        kousen.trace(mesh, np.full((1, 3), np.nan), directions[:1])
