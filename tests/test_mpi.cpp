@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_run.h"
 #include "kousen/image/image_io.h"
 
@@ -81,6 +83,28 @@ TEST(Mpi, CheckpointsResumeAcrossRankCounts) {
     ASSERT_EQ(b.status, 0) << b.err;
     EXPECT_EQ(readFile(out), readFile(full));
   }
+}
+
+// --time and --preview-every over ranks: rank 0 stops after the pass past the budget and
+// rewrites the output meanwhile; --stats tells the samples taken and what the dealing cost.
+TEST(Mpi, TimeBudgetPreviewsAndStats) {
+  skipWithoutMpi();
+  const fs::path out = temp("kousen-mpi-time.pfm"), stats = temp("kousen-mpi-time.json");
+  fs::remove(out);
+  const CliRun r =
+      kousenOnRanks(2, "render " KOUSEN_SOURCE_DIR
+                       "/scenes/cornell-box-path.json --width 64 --height 64 "
+                       "--spp 100000 --threads 1 -q --time 0.8 --preview-every 0.1 -o " +
+                           out.string() + " --stats " + stats.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(readImage(out).width, 64);
+  nlohmann::json s;
+  std::ifstream(stats) >> s;
+  EXPECT_GT(s["mean_spp"].get<double>(), 1);
+  EXPECT_LT(s["mean_spp"].get<double>(), 100000);
+  EXPECT_EQ(s["distributed"]["ranks"], 2);
+  EXPECT_GT(s["distributed"]["tiles_dealt"].get<int>(), 0);
+  EXPECT_GT(s["distributed"]["messages"].get<int>(), 0);
 }
 
 // Every rank reads the scene from its own path; a rank whose files differ, or that cannot read
