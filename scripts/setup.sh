@@ -12,6 +12,7 @@ packages=(
   libtbb-dev libopenexr-dev libpng-dev libjpeg-dev libpugixml-dev
   libopenmpi-dev openmpi-bin  # mpirun -np N kousen render (docs/distributed.md)
   pybind11-dev python3-dev python3-numpy python3-pytest  # import kousen (docs/python.md)
+  python3-matplotlib  # examples/python/figure.py, run by the tests
   colord-data  # the CIE 1931 colour-matching functions (cmake/cie1931.cmake)
   clang-format
   clang libclang-rt-14-dev  # libFuzzer for scripts/fuzz.sh (part of CI)

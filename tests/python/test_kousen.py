@@ -6,6 +6,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -178,3 +179,34 @@ def test_trace_answers_rays():
             kousen.trace(mesh, o, d)
     with pytest.raises(ValueError):
         kousen.trace(mesh, np.full((1, 3), np.nan), directions[:1])
+
+
+EXAMPLES = os.path.join(ROOT, "examples", "python")
+
+
+def run_example(name, *args):
+    subprocess.run([sys.executable, os.path.join(EXAMPLES, name), *args], check=True,
+                   stdout=subprocess.DEVNULL)
+
+
+def test_example_sweep_writes_an_image_per_value(tmp_path):
+    run_example("sweep.py", "--size", "16", "--spp", "1", "--out", str(tmp_path))
+    images = sorted(p.name for p in tmp_path.iterdir())
+    assert images == ["sweep-0.02.png", "sweep-0.1.png", "sweep-0.25.png", "sweep-0.5.png"]
+    a, b = (kousen.read_image(str(tmp_path / n)) for n in (images[0], images[-1]))
+    assert a.shape == (9, 16, 3) and not np.array_equal(a, b)
+
+
+def test_example_turntable_writes_a_frame_per_angle(tmp_path):
+    run_example("turntable.py", "--frames", "3", "--size", "16", "--spp", "1", "--out",
+                str(tmp_path))
+    frames = [kousen.read_image(str(tmp_path / f"frame-{i:03d}.png")) for i in range(3)]
+    assert frames[0].shape == (12, 16, 3)
+    assert not np.array_equal(frames[0], frames[1])
+
+
+def test_example_figure_saves_a_figure(tmp_path):
+    pytest.importorskip("matplotlib", reason="python3-matplotlib is not installed")
+    out = tmp_path / "figure.png"
+    run_example("figure.py", "--size", "16", "--reference-spp", "4", "--out", str(out))
+    assert out.stat().st_size > 1000
