@@ -46,11 +46,13 @@ std::string jsonText(const py::handle& value) {
 
 std::shared_ptr<Scene> load(const std::string& path, const py::kwargs& params) {
   std::vector<Override> overrides;
+  const bool mitsuba = sceneFormatOf(path, SceneFormat::kAuto) == SceneFormat::kMitsuba;
   for (const auto& [key, value] : params) {
-    // A string is a Mitsuba parameter's value or a JSON string; a dict, list or number is JSON.
-    const std::string text =
-        py::isinstance<py::str>(value) ? value.cast<std::string>() : jsonText(value);
-    overrides.push_back({key.cast<std::string>(), text});
+    // A Mitsuba parameter takes its value as text, as in the XML; anything else is the JSON of
+    // the Python value (a string stays a string: "true" is not true).
+    const std::string name = key.cast<std::string>();
+    const bool parameter = mitsuba && isParameterName(name) && py::isinstance<py::str>(value);
+    overrides.push_back({name, parameter ? value.cast<std::string>() : jsonText(value)});
   }
   std::vector<std::string> warnings;
   auto scene = std::make_shared<Scene>();
@@ -159,7 +161,7 @@ py::array_t<float> renderScene(const Scene& sceneIn, std::optional<int> spp,
   RenderJob job = jobFor(scene);
   job.spp = settings.spp;
   job.seed = settings.seed;
-  if (time && !spp) job.spp = Limits{}.spp;  // time alone: as many samples as fit
+  if (time && *time > 0 && !spp) job.spp = Limits{}.spp;  // time alone: as many samples as fit
   job.threads = workerCount(threads.value_or(0));
   job.timeLimit = time.value_or(0);
   std::atomic<bool> cancel{false};
@@ -232,6 +234,8 @@ py::dict trace(const Mesh& mesh, const py::array& origins, const py::array& dire
         fmt::format("origins has {} rays and directions {}", o.shape(0), d.shape(0)));
   if (std::isnan(tmin) || std::isnan(tmax) || tmin < 0 || tmax < tmin)
     throw py::value_error("expected 0 <= tmin <= tmax");
+  if (threads < 0 || threads > 4096)
+    throw py::value_error(fmt::format("threads must be 0 to 4096, got {}", threads));
   const size_t n = size_t(o.shape(0));
   std::vector<RayRecord> batch(n);
   const float *po = o.data(), *pd = d.data();
@@ -271,7 +275,7 @@ PYBIND11_MODULE(kousen, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(sceneError.ptr(), e.what());
+      PyErr_SetString(sceneError.ptr(), printable(e.what()).c_str());  // valid UTF-8
     }
   });
 

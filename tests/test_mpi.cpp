@@ -125,11 +125,12 @@ TEST(Mpi, RanksMustReadTheSameScene) {
   };
   writeMesh("a", 0), writeMesh("b", 0), writeMesh("c", 0.5f);
   const fs::path out = dir / "out.pfm";
-  auto onTwo = [&](const char* other) {
+  auto onTwo = [&](const char* other, const std::string& otherOptions = "") {
     const std::string rank =
         fmt::format(" render scene.json --width 16 --height 16 -q -o {}", out.string());
     return runCommand(mpirun(1) + "--wdir " + (dir / "a").string() + " " + KOUSEN_BINARY + rank +
-                      " : -np 1 --wdir " + (dir / other).string() + " " + KOUSEN_BINARY + rank);
+                      " : -np 1 --wdir " + (dir / other).string() + " " + KOUSEN_BINARY + rank +
+                      otherOptions);
   };
   const CliRun same = onTwo("b");
   EXPECT_EQ(same.status, 0) << same.err;
@@ -138,6 +139,11 @@ TEST(Mpi, RanksMustReadTheSameScene) {
   EXPECT_NE(differs.err.find("rank 1 renders another scene than rank 0: its tri.obj differs"),
             std::string::npos)
       << differs.err;
+  const CliRun options = onTwo("b", " --seed 3");
+  EXPECT_EQ(options.status, 2);
+  EXPECT_NE(options.err.find("rank 1 renders another scene than rank 0: its set of options"),
+            std::string::npos)
+      << options.err;
   fs::remove(dir / "c" / "tri.obj");
   const CliRun missing = onTwo("c");
   EXPECT_NE(missing.status, 0);

@@ -223,6 +223,15 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
                                     : fingerprint(scene, aov, o.overrides, &files);
 #if KOUSEN_HAVE_MPI
     if (world) {
+      // And the options: every rank must render the same tiles of the same image.
+      const TileSet& t = job.tiles;
+      uint64_t options = scenePrint;
+      for (int v : {t.part, t.parts, t.x0, t.y0, t.x1, t.y1})
+        options = hashCombine(options, uint64_t(v));
+      files += fmt::format(
+          "{:016x} set of options (size, samples, seed, depth, AOV, -D, --part, "
+          "--pixels)\n",
+          options);
       checkRanksAgree(*world, files);
       if (worker) {
         serveTiles(camera, *integrator, job, [&] { return interrupts.signal(); });

@@ -58,6 +58,11 @@ def test_params_set_values_and_mitsuba_parameters():
     wide = kousen.load(scene("lecture/08-ray-tree.json"), **SMALL, **{"camera.fov": 70})
     assert not np.array_equal(narrow.render(spp=1), wide.render(spp=1))
     assert kousen.load(scene("mitsuba/spheres.xml"), spp=5).spp == 5
+    assert kousen.load(scene("mitsuba/spheres.xml"), spp="6").spp == 6
+    with pytest.raises(kousen.SceneError, match="expected"):  # a string stays a string
+        kousen.load(scene("lecture/08-ray-tree.json"), **{"image.spp": "4"})
+    with pytest.raises(kousen.SceneError, match="an empty path"):
+        kousen.load(scene("lecture/08-ray-tree.json"), **{"": 1})
 
 
 def test_dicts_and_strings_load_with_their_base_dir():
@@ -104,6 +109,8 @@ def test_bad_arrays_are_value_errors(tmp_path):
     assert kousen.compare(kousen.read_image(out), image)["max_difference"] < 1e-6
     with pytest.raises(ValueError):
         kousen.load(scene("lecture/08-ray-tree.json")).render(spp=0)
+    # time=0 is no budget, not "as many samples as fit"
+    assert kousen.load(scene("lecture/08-ray-tree.json"), **SMALL).render(time=0).shape == (24, 32, 3)
 
 
 def test_keyboard_interrupt_stops_a_render_within_a_second():

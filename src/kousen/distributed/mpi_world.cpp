@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <cstdio>
 #include <cstdlib>
 
 namespace kousen {
@@ -13,6 +14,13 @@ std::unique_ptr<MpiWorld> MpiWorld::ifLaunched(int& argc, char**& argv) {
     return nullptr;
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  if (provided < MPI_THREAD_FUNNELED) {
+    // Rank 0 renders on other threads while its main thread calls MPI.
+    std::fprintf(stderr,
+                 "kousen: error: this MPI library cannot run with threads "
+                 "(MPI_THREAD_FUNNELED)\n");
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
   std::unique_ptr<MpiWorld> world(new MpiWorld);
   MPI_Comm_rank(MPI_COMM_WORLD, &world->rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &world->size_);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 #include <type_traits>
+#include <utility>
 
 #include "kousen/util/parallel.h"
 
@@ -34,9 +35,10 @@ constexpr int kAsked = 2;
 // a one-sample pass of two tiles a thread took about a millisecond, and left ranks waiting.
 constexpr double kBatchSeconds = 0.0075;
 
-// After a stop, how long rank 0 waits for the tiles out at other ranks before it gives them up
-// (a rank that died never answers): a rank that stops answers within a sample, and mpirun
-// follows the SIGTERM it sends on a rank's death by a SIGKILL within about a second.
+// After a stop, how long rank 0 waits without hearing from any rank before it gives up the tiles
+// out there (a rank that died never answers): a signalled rank answers within a sample, one that
+// was not within its batches (7.5 ms each), and mpirun follows the SIGTERM it sends on a rank's
+// death by a SIGKILL within about a second.
 constexpr double kGraceSeconds = 0.25;
 
 // The CPU time of this thread: what messages cost, without the time another process had the
@@ -248,32 +250,53 @@ PassResult TileDealer::pass(uint32_t end) {
     std::lock_guard lock(queueMutex_);
     queue_.assign(tiles_.rbegin(), tiles_.rend());  // dealt in row-major order
   }
+  // An interrupt while the last pass's checkpoint or preview was written: no new pass.
+  if (interrupt_) stop_ = true;
+  if (stop_) return {};
   // Rank 0's own workers take from the same queue.
   RayCounts total, local;
   std::atomic<bool> localDone{false};
   std::atomic<int64_t> localDoneAt{0};  // steady_clock ticks
+  std::exception_ptr ownError;
   std::thread own([&] {
-    withWorkers(job_.threads, [&] {
-      const RenderJob inArena = withinArena(job_);
-      const size_t count = 2 * size_t(std::max(1, job_.threads));
-      for (std::vector<int> batch; !(batch = take(count)).empty();)
-        local += renderTiles(camera_, integrator_, inArena, film_, batch, end, progress_);
-    });
+    try {
+      withWorkers(job_.threads, [&] {
+        const RenderJob inArena = withinArena(job_);
+        const size_t count = 2 * size_t(std::max(1, job_.threads));
+        for (std::vector<int> batch; !(batch = take(count)).empty();)
+          local += renderTiles(camera_, integrator_, inArena, film_, batch, end, progress_);
+      });
+    } catch (...) {
+      ownError = std::current_exception();
+      stop_ = true;
+    }
     localDoneAt = std::chrono::steady_clock::now().time_since_epoch().count();
     localDone = true;
   });
+  // Whatever ends this pass, the own thread is joined first (a joinable std::thread destroyed
+  // would end the process), stopped first when something went wrong here.
+  struct Joiner {
+    std::thread& thread;
+    std::atomic<bool>& stop;
+    ~Joiner() {
+      if (thread.joinable()) {
+        stop = true;
+        thread.join();
+      }
+    }
+  } joiner{own, stop_};
   std::vector<Waiting> waiting;
   std::swap(waiting, waiting_);
   for (const Waiting& w : waiting) deal(w.rank, end, w.threads);
 
   using Clock = std::chrono::steady_clock;
-  Clock::time_point stoppedAt{};
+  Clock::time_point lastHeard{};  // after a stop: when a rank last answered
   Poller poller(MPI_ANY_SOURCE);
   while (!localDone || inFlight_ > 0) {
     if (interrupt_ && !stop_) stop_ = true;
-    if (stop_ && stoppedAt == Clock::time_point{}) stoppedAt = Clock::now();
+    if (stop_ && lastHeard == Clock::time_point{}) lastHeard = Clock::now();
     if (stop_ && inFlight_ > 0 &&
-        std::chrono::duration<double>(Clock::now() - stoppedAt).count() > kGraceSeconds) {
+        std::chrono::duration<double>(Clock::now() - lastHeard).count() > kGraceSeconds) {
       lost_ = true;  // the tiles out there stay as they were before this pass
       break;
     }
@@ -283,6 +306,7 @@ PassResult TileDealer::pass(uint32_t end) {
     const uint64_t handling = threadCpuNanoseconds();
     const auto handlingStart = Clock::now();
     const std::vector<uint32_t> message = receive(status);
+    if (stop_) lastHeard = Clock::now();  // still answering: a large result takes its time
     Reader in{message};
     const int threads = int(in.u32());
     ++overhead_.messages;
@@ -306,6 +330,7 @@ PassResult TileDealer::pass(uint32_t end) {
     dealing += std::chrono::duration<double>(Clock::now() - handlingStart).count();
   }
   own.join();
+  if (ownError) std::rethrow_exception(ownError);
   passStart_ = end;
   overhead_.rank0IdleSeconds += std::chrono::duration<double>(Clock::now().time_since_epoch() -
                                                               Clock::duration(localDoneAt.load()))
@@ -315,7 +340,12 @@ PassResult TileDealer::pass(uint32_t end) {
 }
 
 bool TileDealer::finish() {
-  if (lost_) return false;
+  if (lost_) {
+    // The ranks are about to be aborted: a send still pending may be read by MPI until then,
+    // so its buffer must outlive this dealer.
+    for (std::unique_ptr<Send>& s : sends_) static_cast<void>(s.release());
+    return false;
+  }
   completeSends(true);
   // Every other rank has kAsked requests open, answered now or as they arrive.
   size_t open = size_t(world_.size() - 1) * kAsked;
@@ -365,13 +395,16 @@ class BatchRenderer {
     std::unique_lock lock(mutex_);
     return changed_.wait_for(lock, timeout, [&] { return !busy_; });
   }
+  // Waits for the batch; rethrows what its rendering threw.
   void wait() {
     std::unique_lock lock(mutex_);
     changed_.wait(lock, [&] { return !busy_; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   }
   const std::vector<int>& tiles() const { return tiles_; }
   const RayCounts& counts() const { return counts_; }
   uint64_t added() const { return added_; }
+  uint64_t renderNanoseconds() const { return renderNanoseconds_; }
 
  private:
   void run() {
@@ -382,10 +415,19 @@ class BatchRenderer {
         if (quit_) return;
         lock.unlock();
         RenderProgress done;
-        const RayCounts counts =
-            renderTiles(camera_, integrator_, inArena, film_, tiles_, end_, &done);
+        RayCounts counts;
+        std::exception_ptr error;
+        const auto start = std::chrono::steady_clock::now();
+        try {
+          counts = renderTiles(camera_, integrator_, inArena, film_, tiles_, end_, &done);
+        } catch (...) {
+          error = std::current_exception();
+        }
+        const auto spent = std::chrono::steady_clock::now() - start;
         lock.lock();
-        counts_ = counts, added_ = done.samplesDone, busy_ = false;
+        counts_ = counts, added_ = done.samplesDone, busy_ = false, error_ = error;
+        renderNanoseconds_ =
+            uint64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(spent).count());
         changed_.notify_all();
       }
     });
@@ -401,7 +443,8 @@ class BatchRenderer {
   uint32_t end_ = 0;
   bool busy_ = false, quit_ = false;
   RayCounts counts_;
-  uint64_t added_ = 0;
+  uint64_t added_ = 0, renderNanoseconds_ = 0;
+  std::exception_ptr error_;
   std::thread thread_;  // last: it starts once the rest is ready
 };
 
@@ -439,14 +482,19 @@ void serveTiles(const Camera& camera, const Integrator& integrator, const Render
     Reader in{message};
     const uint32_t end = in.u32();
     renderer.start(unpackTiles(in, job, film), end);
-    const auto renderStart = Clock::now();
     messaging += threadCpuNanoseconds() - received;
-    for (int sent = 0; !sent;) {
+    // The last result's send, kept going while this batch renders; once the batch is done, in
+    // sleeps rather than a spin on MPI_Test (rank 0 may share this core).
+    for (int sent = 0, pause = 50; !sent;) {
       MPI_Test(&sending, &sent, MPI_STATUS_IGNORE);
-      if (!sent) renderer.waitFor(std::chrono::milliseconds(1));
+      if (sent) break;
+      if (renderer.waitFor(std::chrono::milliseconds(1))) {
+        std::this_thread::sleep_for(std::chrono::microseconds(pause));
+        pause = std::min(2 * pause, 2000);
+      }
     }
     renderer.wait();
-    const uint64_t rendering = since(renderStart);
+    const uint64_t rendering = renderer.renderNanoseconds();
     const uint64_t packing = threadCpuNanoseconds();
     result = Writer{};
     result.u32(threads);

@@ -23,6 +23,7 @@ void applyOverride(nlohmann::json& scene, const Override& o, const std::string& 
   auto fail = [&](const std::string& why) {
     throw InputError(fmt::format("{}: -D {}: {}", fileName, o.path, why));
   };
+  if (o.path.empty()) fail("an empty path");
   nlohmann::json* at = &scene;
   std::string walked;  // the path so far, for messages
   for (size_t i = 0; i < o.path.size();) {
