@@ -16,6 +16,7 @@
 #include <limits>
 #include <mutex>
 #include <thread>
+#include <unordered_map>
 
 #include "kousen/accel/mesh_shape.h"
 #include "kousen/image/compare.h"
@@ -64,13 +65,13 @@ std::shared_ptr<Scene> load(const std::string& path, const py::kwargs& params) {
   return scene;
 }
 
-std::shared_ptr<Scene> loadJson(const std::string& text, const std::string& name,
-                                const std::string& baseDir) {
+std::shared_ptr<Scene> loadText(const std::string& text, const std::string& name,
+                                const std::string& baseDir, SceneFormat format) {
   std::vector<std::string> warnings;
   auto scene = std::make_shared<Scene>();
   {
     py::gil_scoped_release release;
-    *scene = loadSceneFromText(text, name, baseDir, &warnings);
+    *scene = loadSceneFromText(text, name, baseDir, &warnings, {}, format);
   }
   warnAll(warnings);
   return scene;
@@ -219,8 +220,9 @@ struct Mesh {
   std::unique_ptr<MeshShape> shape;
 };
 
-py::dict trace(const Mesh& mesh, const py::array& origins, const py::array& directions, float tmin,
-               float tmax, bool occluded, int threads) {
+// A batch of rays from (n, 3) arrays, checked: ValueError for shapes, dtypes, NaN or infinity.
+std::vector<RayRecord> rayBatch(const py::array& origins, const py::array& directions, float tmin,
+                                float tmax) {
   auto rays = [](const py::array& a, const char* what) {
     if (a.ndim() != 2 || a.shape(1) != 3)
       throw py::value_error(fmt::format("{}: expected an array of shape (n, 3)", what));
@@ -234,8 +236,6 @@ py::dict trace(const Mesh& mesh, const py::array& origins, const py::array& dire
         fmt::format("origins has {} rays and directions {}", o.shape(0), d.shape(0)));
   if (std::isnan(tmin) || std::isnan(tmax) || tmin < 0 || tmax < tmin)
     throw py::value_error("expected 0 <= tmin <= tmax");
-  if (threads < 0 || threads > 4096)
-    throw py::value_error(fmt::format("threads must be 0 to 4096, got {}", threads));
   const size_t n = size_t(o.shape(0));
   std::vector<RayRecord> batch(n);
   const float *po = o.data(), *pd = d.data();
@@ -247,22 +247,77 @@ py::dict trace(const Mesh& mesh, const py::array& origins, const py::array& dire
       if (!std::isfinite(v))
         throw py::value_error(fmt::format("ray {}: NaN or infinite origin or direction", i));
   }
-  std::vector<HitRecord> hits;
-  {
-    py::gil_scoped_release release;
-    hits = traceBatch(*mesh.shape, batch, occluded, workerCount(threads));
-  }
+  return batch;
+}
+
+int checkedThreads(int threads) {
+  if (threads < 0 || threads > 4096)
+    throw py::value_error(fmt::format("threads must be 0 to 4096, got {}", threads));
+  return workerCount(threads);
+}
+
+// The answers as arrays: t (inf for a miss), primitive (-1 for a miss), part (which triangle of
+// a mesh, else 0), u, v.
+py::dict hitArrays(const std::vector<HitRecord>& hits, const std::vector<uint32_t>* parts) {
+  const size_t n = hits.size();
   py::array_t<float> t(n), u(n), v(n);
-  py::array_t<int64_t> prim(n);
+  py::array_t<int64_t> prim(n), part(n);
   for (size_t i = 0; i < n; ++i) {
     const bool hit = hits[i].prim != kMissPrim;
     t.mutable_data()[i] = hit ? hits[i].t : std::numeric_limits<float>::infinity();
     prim.mutable_data()[i] = hit ? int64_t(hits[i].prim == kOccludedPrim ? 0 : hits[i].prim) : -1;
+    part.mutable_data()[i] = hit && parts ? int64_t((*parts)[i]) : hit ? 0 : -1;
     u.mutable_data()[i] = hits[i].u, v.mutable_data()[i] = hits[i].v;
   }
   py::dict result;
-  result["t"] = t, result["primitive"] = prim, result["u"] = u, result["v"] = v;
+  result["t"] = t, result["primitive"] = prim, result["part"] = part, result["u"] = u,
+  result["v"] = v;
   return result;
+}
+
+py::dict traceMesh(const Mesh& mesh, const py::array& origins, const py::array& directions,
+                   float tmin, float tmax, bool occluded, int threads) {
+  const std::vector<RayRecord> batch = rayBatch(origins, directions, tmin, tmax);
+  const int workers = checkedThreads(threads);
+  std::vector<HitRecord> hits;
+  {
+    py::gil_scoped_release release;
+    hits = traceBatch(*mesh.shape, batch, occluded, workers);
+  }
+  // A mesh's primitives are its triangles: the part is the primitive.
+  return hitArrays(hits, nullptr);
+}
+
+// Through the whole scene (its aggregate, as the renderer traces): `primitive` numbers the
+// scene's primitives in the aggregate's order (Scene.primitive_count of them), `part` the
+// triangle of a mesh primitive. With tmin > 0 a ray starts at origin + tmin · direction.
+py::dict traceScene(const Scene& scene, const py::array& origins, const py::array& directions,
+                    float tmin, float tmax, bool occluded, int threads) {
+  const std::vector<RayRecord> batch = rayBatch(origins, directions, tmin, tmax);
+  const int workers = checkedThreads(threads);
+  std::vector<HitRecord> hits(batch.size());
+  std::vector<uint32_t> parts(batch.size());
+  {
+    py::gil_scoped_release release;
+    std::unordered_map<const Primitive*, uint32_t> index;
+    for (const Primitive* p : scene.aggregate->primitives())
+      index.emplace(p, uint32_t(index.size()));
+    parallelFor(batch.size(), 1024, workers, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        const RayRecord& r = batch[i];
+        const Vec3 d{r.dx, r.dy, r.dz};
+        const Ray ray{Vec3{r.ox, r.oy, r.oz} + d * r.tmin, d, r.tmax - r.tmin};
+        hits[i] = {0, kMissPrim, 0, 0};
+        if (occluded) {
+          if (scene.aggregate->occluded(ray)) hits[i] = {0, kOccludedPrim, 0, 0};
+        } else if (const std::optional<Hit> h = scene.aggregate->intersect(ray)) {
+          hits[i] = {h->shapeHit.t + r.tmin, index.at(h->primitive), h->shapeHit.u, h->shapeHit.v};
+          parts[i] = h->shapeHit.index;
+        }
+      }
+    });
+  }
+  return hitArrays(hits, &parts);
 }
 
 }  // namespace
@@ -283,6 +338,8 @@ PYBIND11_MODULE(kousen, m) {
       .def_property_readonly("width", [](const Scene& s) { return s.settings.width; })
       .def_property_readonly("height", [](const Scene& s) { return s.settings.height; })
       .def_property_readonly("spp", [](const Scene& s) { return s.settings.spp; })
+      .def_property_readonly("primitive_count",
+                             [](const Scene& s) { return s.aggregate->primitives().size(); })
       .def("render", &renderScene, py::arg("spp") = py::none(), py::arg("threads") = py::none(),
            py::arg("seed") = py::none(), py::arg("time") = py::none(), py::arg("aov") = py::none(),
            py::arg("progress") = false,
@@ -294,20 +351,23 @@ PYBIND11_MODULE(kousen, m) {
   m.def(
       "load_dict",
       [](const py::dict& d, const std::string& baseDir) {
-        return loadJson(jsonText(d), "<dict>", baseDir);
+        return loadText(jsonText(d), "<dict>", baseDir, SceneFormat::kKousen);
       },
       py::arg("scene"), py::arg("base_dir") = ".",
       "Load a scene given as a dict (the JSON format)");
   m.def(
       "load_string",
       [](const std::string& text, const std::string& format, const std::string& baseDir) {
-        if (format != "json")
-          throw py::value_error(fmt::format(
-              "format '{}': only json is read from a string (load() reads pbrt and Mitsuba files)",
-              format));
-        return loadJson(text, "<string>", baseDir);
+        const SceneFormat f = format == "json"      ? SceneFormat::kKousen
+                              : format == "pbrt"    ? SceneFormat::kPbrt
+                              : format == "mitsuba" ? SceneFormat::kMitsuba
+                                                    : SceneFormat::kAuto;
+        if (f == SceneFormat::kAuto)
+          throw py::value_error(fmt::format("format '{}': expected json, pbrt or mitsuba", format));
+        return loadText(text, "<string>", baseDir, f);
       },
-      py::arg("text"), py::arg("format") = "json", py::arg("base_dir") = ".");
+      py::arg("text"), py::arg("format") = "json", py::arg("base_dir") = ".",
+      "Load a scene from text: Kousen JSON, pbrt-v4 or Mitsuba 3 XML");
 
   m.def(
       "write_image",
@@ -342,9 +402,14 @@ PYBIND11_MODULE(kousen, m) {
         return mesh;
       },
       py::arg("path"), "A mesh (.obj, .ply, .gltf, .glb) with its tree, for trace()");
-  m.def("trace", &trace, py::arg("mesh"), py::arg("origins"), py::arg("directions"),
+  // One function, two overloads: through a mesh (load_mesh) or through a whole scene.
+  const char* traceDoc =
+      "Closest hits (or, occluded=True, any hit) of rays through a mesh or a whole scene: a dict "
+      "of arrays t (inf: missed), primitive (-1: missed), part, u, v";
+  m.def("trace", &traceMesh, py::arg("mesh"), py::arg("origins"), py::arg("directions"),
         py::arg("tmin") = 0.0f, py::arg("tmax") = std::numeric_limits<float>::infinity(),
-        py::arg("occluded") = false, py::arg("threads") = 0,
-        "Closest hits (or, occluded=True, any hit) of rays: a dict of arrays t (inf: missed), "
-        "primitive (-1: missed), u, v");
+        py::arg("occluded") = false, py::arg("threads") = 0, traceDoc);
+  m.def("trace", &traceScene, py::arg("scene"), py::arg("origins"), py::arg("directions"),
+        py::arg("tmin") = 0.0f, py::arg("tmax") = std::numeric_limits<float>::infinity(),
+        py::arg("occluded") = false, py::arg("threads") = 0, traceDoc);
 }

@@ -74,8 +74,21 @@ def test_dicts_and_strings_load_with_their_base_dir():
     assert np.array_equal(from_dict.render(spp=2), from_string.render(spp=2))
     with pytest.raises(kousen.SceneError, match="cannot read mesh"):
         kousen.load_dict(d)  # the mesh's path is relative to the scenes folder
-    with pytest.raises(ValueError, match="only json"):
-        kousen.load_string("Shape \"sphere\"", format="pbrt")
+    with pytest.raises(ValueError, match="expected json, pbrt or mitsuba"):
+        kousen.load_string("{}", format="yaml")
+
+
+@pytest.mark.parametrize("path,fmt", [("pbrt/spheres.pbrt", "pbrt"), ("mitsuba/spheres.xml", "mitsuba")])
+def test_imported_text_loads_like_its_file(path, fmt):
+    with open(scene(path)) as f:
+        text = f.read()
+    from_text = kousen.load_string(text, format=fmt, base_dir=os.path.dirname(scene(path)))
+    from_file = kousen.load(scene(path))
+    assert (from_text.width, from_text.height) == (from_file.width, from_file.height)
+    assert np.array_equal(from_text.render(spp=1, threads=1)[::8, ::8],
+                          from_file.render(spp=1, threads=1)[::8, ::8])
+    with pytest.raises(kousen.SceneError, match="<string>"):
+        kousen.load_string(text[: len(text) // 2] + " [[[", format=fmt)
 
 
 def test_scene_errors_carry_the_clis_message(tmp_path):
@@ -186,6 +199,24 @@ def test_trace_answers_rays():
             kousen.trace(mesh, o, d)
     with pytest.raises(ValueError):
         kousen.trace(mesh, np.full((1, 3), np.nan), directions[:1])
+
+
+def test_trace_through_a_whole_scene():
+    # A unit sphere at the origin in a scene of its own, and a ray from z = 5 at it.
+    s = kousen.load_dict({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]},
+                          "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1,
+                                       "material": {}},
+                                      {"type": "sphere", "center": [3, 0, 0], "radius": 0.5,
+                                       "material": {}}]})
+    assert s.primitive_count == 2
+    origins = np.array([[0, 0, 5], [3, 0, 5], [0, 5, 5]], np.float64)
+    directions = np.array([[0, 0, -1], [0, 0, -1], [0, 0, -1]], np.float64)
+    hits = kousen.trace(s, origins, directions)
+    assert hits["t"][0] == pytest.approx(4, abs=1e-5) and hits["t"][1] == pytest.approx(4.5, abs=1e-5)
+    assert hits["primitive"][0] != hits["primitive"][1] and hits["primitive"][2] == -1
+    assert list(kousen.trace(s, origins, directions, occluded=True)["primitive"] >= 0) == [True, True, False]
+    assert kousen.trace(s, origins, directions, tmin=4.2)["t"][0] == pytest.approx(6, abs=1e-4)
+    assert kousen.trace(s, origins, directions, tmax=3.9)["primitive"][0] == -1
 
 
 EXAMPLES = os.path.join(ROOT, "examples", "python")

@@ -118,7 +118,6 @@ struct Out {
         },
         t.step);
   }
-
 };
 
 }  // namespace

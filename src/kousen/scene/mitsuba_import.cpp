@@ -67,12 +67,17 @@ class Importer {
       throw InputError(fmt::format("{}: includes nest deeper than 32 (a cycle?)", path.string()));
     checkReadableFile(path, "Mitsuba scene");
     sources_.push_back(path);
-    auto file = std::make_unique<XmlFile>();
-    file->path = path;
     std::ifstream in(path, std::ios::binary);
     std::stringstream buffer;
     buffer << in.rdbuf();
-    file->text = buffer.str();
+    parseText(buffer.str(), path, depth);
+  }
+
+  // `path` names the text in messages; includes and files resolve against its folder.
+  void parseText(std::string text, const fs::path& path, int depth) {
+    auto file = std::make_unique<XmlFile>();
+    file->path = path;
+    file->text = std::move(text);
     const pugi::xml_parse_result parsed =
         file->doc.load_buffer(file->text.data(), file->text.size());
     if (!parsed) {
@@ -843,6 +848,13 @@ SceneDescription importMitsuba(const fs::path& file, std::vector<std::string>* w
   importer.parseFile(file, 0);
   importer.checkParameters(file, parameters);
   return importer.result(file);
+}
+
+SceneDescription importMitsubaText(const std::string& text, const fs::path& name,
+                                   std::vector<std::string>* warnings) {
+  Importer importer(name.parent_path(), warnings, {});
+  importer.parseText(text, name, 0);
+  return importer.result(name);
 }
 
 }  // namespace kousen

@@ -22,4 +22,9 @@ SceneDescription importMitsuba(const std::filesystem::path& file,
                                std::vector<std::string>* warnings,
                                const std::map<std::string, std::string>& parameters = {});
 
+// The same from text in memory: `name` names it in messages, and its folder is where the files
+// the text names are found.
+SceneDescription importMitsubaText(const std::string& text, const std::filesystem::path& name,
+                                   std::vector<std::string>* warnings);
+
 }  // namespace kousen

@@ -240,8 +240,12 @@ class Importer {
     std::ifstream in(file, std::ios::binary);
     std::stringstream buffer;
     buffer << in.rdbuf();
-    const std::string name = file.string();
-    const std::vector<Token> tokens = tokenize(buffer.str(), name);
+    parseText(buffer.str(), file, depth);
+  }
+
+  // `file` names the text in messages; includes resolve against its folder.
+  void parseText(const std::string& text, const fs::path& file, int depth) {
+    const std::vector<Token> tokens = tokenize(text, file.string());
     size_t i = 0;
     while (i < tokens.size()) directive(tokens, i, file, depth);
   }
@@ -1072,6 +1076,13 @@ SceneDescription importPbrt(const fs::path& file, std::vector<std::string>* warn
   Importer importer(file.parent_path(), warnings);
   importer.parseFile(file, 0);
   return importer.result(file);
+}
+
+SceneDescription importPbrtText(const std::string& text, const fs::path& name,
+                                std::vector<std::string>* warnings) {
+  Importer importer(name.parent_path(), warnings);
+  importer.parseText(text, name, 0);
+  return importer.result(name);
 }
 
 }  // namespace kousen

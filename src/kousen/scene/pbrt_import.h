@@ -17,4 +17,9 @@ namespace kousen {
 // syntax error) throws InputError naming the file and line.
 SceneDescription importPbrt(const std::filesystem::path& file, std::vector<std::string>* warnings);
 
+// The same from text in memory: `name` names it in messages, and its folder is where the files
+// the text names are found.
+SceneDescription importPbrtText(const std::string& text, const std::filesystem::path& name,
+                                std::vector<std::string>* warnings);
+
 }  // namespace kousen

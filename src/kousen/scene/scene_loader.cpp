@@ -25,8 +25,13 @@ Scene loadSceneFromDescription(const SceneDescription& d, const std::filesystem:
 
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
-                        const Limits& limits) {
-  return loadSceneFromDescription(readSceneJson(text, fileName), baseDir, warnings, limits);
+                        const Limits& limits, SceneFormat format) {
+  // The importers resolve files against the folder of the scene's name.
+  const SceneDescription d =
+      format == SceneFormat::kPbrt      ? importPbrtText(text, baseDir / fileName, warnings)
+      : format == SceneFormat::kMitsuba ? importMitsubaText(text, baseDir / fileName, warnings)
+                                        : readSceneJson(text, fileName);
+  return loadSceneFromDescription(d, baseDir, warnings, limits);
 }
 
 Scene loadSceneFromJson(const nlohmann::json& json, const std::string& fileName,

@@ -43,10 +43,11 @@ Scene loadScene(const std::filesystem::path& file, std::vector<std::string>* war
                 const Limits& limits = {}, SceneFormat format = SceneFormat::kAuto,
                 const std::vector<Override>& overrides = {});
 
-// The same from text in memory; relative mesh paths resolve against `baseDir`.
+// The same from text in memory (Kousen JSON, or pbrt or Mitsuba with `format`); relative file
+// paths resolve against `baseDir`.
 Scene loadSceneFromText(const std::string& text, const std::string& fileName,
                         const std::filesystem::path& baseDir, std::vector<std::string>* warnings,
-                        const Limits& limits = {});
+                        const Limits& limits = {}, SceneFormat format = SceneFormat::kKousen);
 
 // The same from parsed JSON: `fileName` names it in messages.
 Scene loadSceneFromJson(const nlohmann::json& json, const std::string& fileName,

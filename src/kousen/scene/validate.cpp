@@ -155,7 +155,6 @@ class Validator {
   }
 
  private:
-
   // What one struct's values say of each other; most have nothing.
   template <class S>
   void relations(const S&) {}
