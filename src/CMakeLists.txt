@@ -55,7 +55,10 @@ add_library(kousen_core
   kousen/sampling/filter.cpp
   kousen/render/renderer.cpp
   kousen/render/scene_render.cpp
+  kousen/render/denoise.cpp
+  kousen/render/features.cpp
   kousen/render/film.cpp
+  kousen/render/film_layers.cpp
   kousen/render/checkpoint.cpp
   kousen/render/part_file.cpp
   kousen/image/image_io.cpp

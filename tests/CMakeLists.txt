@@ -24,6 +24,8 @@ add_executable(kousen_tests
   test_whitted.cpp
   test_path.cpp
   test_render.cpp
+  test_film.cpp
+  test_denoise.cpp
   test_robustness.cpp
   test_scene_errors.cpp
   test_obj.cpp

@@ -83,7 +83,7 @@ TEST(Render, SameImageBitForBitOnOneAndTwoThreads) {
 TEST(Render, NonFiniteSamplesNeverReachTheFilm) {
   // An integrator that returns NaN or infinity for one sample in three.
   struct Broken final : Integrator {
-    Rgb li(const Ray& ray, Sampler&, RayCounts&) const override {
+    Rgb li(const Ray& ray, Sampler&, RayCounts&, Features*) const override {
       const int k = int(std::abs(ray.d.x) * 1e6f) % 3;
       return k == 0 ? Rgb{std::nanf("")} : k == 1 ? Rgb{kInfinity, 0, 0} : Rgb{0.5f};
     }

@@ -75,11 +75,13 @@ struct Reader {
   }
 };
 
-// A tile's pixels row by row: the rows' sums (three floats a pixel), then their counts, copied
-// a row at a time (a word at a time, packing was most of the messages' cost).
+// A tile's pixels row by row: the rows' sums (three floats a pixel), their counts, then the
+// film's other values (Film::extraStride a pixel), copied a row at a time (a word at a time,
+// packing was most of the messages' cost).
 void packTiles(Writer& out, const RenderJob& job, const Film& film, std::span<const int> tiles) {
+  const size_t perPixel = 4 + size_t(film.extraStride());
   size_t words = 1;
-  for (int tile : tiles) words += 1 + 4 * tileRect(job, tile).size();
+  for (int tile : tiles) words += 1 + perPixel * tileRect(job, tile).size();
   out.words.reserve(out.words.size() + words);
   out.u32(uint32_t(tiles.size()));
   for (int tile : tiles) {
@@ -88,15 +90,18 @@ void packTiles(Writer& out, const RenderJob& job, const Film& film, std::span<co
     const size_t n = size_t(r.x1 - r.x0);
     for (int y = r.y0; y < r.y1; ++y) {
       const size_t i = size_t(y) * size_t(job.width) + size_t(r.x0), at = out.words.size();
-      out.words.resize(at + 4 * n);
+      out.words.resize(at + perPixel * n);
       std::memcpy(&out.words[at], &film.sum[i], n * sizeof(Rgb));
       std::memcpy(&out.words[at + 3 * n], &film.samples[i], n * sizeof(uint32_t));
+      if (perPixel > 4)
+        std::memcpy(&out.words[at + 4 * n], film.extraOf(i), (perPixel - 4) * n * sizeof(float));
     }
   }
 }
 
 std::vector<int> unpackTiles(Reader& in, const RenderJob& job, Film& film) {
   static_assert(sizeof(Rgb) == 3 * sizeof(uint32_t) && std::is_trivially_copyable_v<Rgb>);
+  const size_t perPixel = 4 + size_t(film.extraStride());
   std::vector<int> tiles(in.u32());
   const int count = TileSet::tilesX(job.width) * TileSet::tilesY(job.height);
   for (int& tile : tiles) {
@@ -105,11 +110,14 @@ std::vector<int> unpackTiles(Reader& in, const RenderJob& job, Film& film) {
     const PixelRect r = tileRect(job, tile);
     const size_t n = size_t(r.x1 - r.x0);
     for (int y = r.y0; y < r.y1; ++y) {
-      if (in.at + 4 * n > in.words.size()) throw std::runtime_error("MPI: a message ended early");
+      if (in.at + perPixel * n > in.words.size())
+        throw std::runtime_error("MPI: a message ended early");
       const size_t i = size_t(y) * size_t(job.width) + size_t(r.x0);
       std::memcpy(static_cast<void*>(&film.sum[i]), &in.words[in.at], n * sizeof(Rgb));
       std::memcpy(&film.samples[i], &in.words[in.at + 3 * n], n * sizeof(uint32_t));
-      in.at += 4 * n;
+      if (perPixel > 4)
+        std::memcpy(film.extraOf(i), &in.words[in.at + 4 * n], (perPixel - 4) * n * sizeof(float));
+      in.at += perPixel * n;
     }
   }
   return tiles;
@@ -452,7 +460,7 @@ class BatchRenderer {
 
 void serveTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
                 const std::function<int()>& signal) {
-  Film film(job.width, job.height);
+  Film film(job.width, job.height, job.layers);
   const uint32_t threads = uint32_t(std::max(1, job.threads));
   Writer request;
   request.u32(threads);

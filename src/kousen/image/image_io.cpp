@@ -462,6 +462,79 @@ void writeImage(const Image& image, const std::filesystem::path& path, Encoding 
   }
 }
 
+const std::vector<float>* LayeredImage::find(std::string_view name) const {
+  for (const auto& [n, values] : channels)
+    if (n == name) return &values;
+  return nullptr;
+}
+
+Image LayeredImage::rgb(std::string_view prefix, const std::filesystem::path& path,
+                        std::string_view names) const {
+  Image image(width, height);
+  for (int c = 0; c < 3; ++c) {
+    const std::string name = fmt::format("{}{}", prefix, names[size_t(c)]);
+    const std::vector<float>* values = find(name);
+    if (!values) throw InputError(fmt::format("{}: has no channel {}", path.string(), name));
+    for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i][c] = (*values)[i];
+  }
+  return image;
+}
+
+void writeLayeredExr(const LayeredImage& image, const std::filesystem::path& path) {
+  try {
+    replaceAtomically(path, [&](const std::filesystem::path& tmp) {
+      Imf::Header header(image.width, image.height);
+      Imf::FrameBuffer fb;
+      for (const auto& [name, values] : image.channels) {
+        if (values.size() != size_t(image.width) * size_t(image.height))
+          throw std::logic_error("writeLayeredExr: a channel is not the image's size");
+        header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        fb.insert(name, Imf::Slice(Imf::FLOAT,
+                                   const_cast<char*>(reinterpret_cast<const char*>(values.data())),
+                                   sizeof(float), sizeof(float) * size_t(image.width)));
+      }
+      Imf::OutputFile file(tmp.c_str(), header);
+      file.setFrameBuffer(fb);
+      file.writePixels(image.height);
+    });
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}: cannot write image: {}", path.string(), e.what()));
+  }
+}
+
+LayeredImage readLayeredExr(const std::filesystem::path& path) {
+  checkReadableFile(path, "image");
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+    size_t count = 0;
+    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it)
+      ++count;
+    // As readExr: half-float channels compress at most deflate's ratio.
+    checkDecodedSize(path, w, h, uint64_t(w) * uint64_t(h) * 2 * std::max<size_t>(count, 1),
+                     kDeflateMaxRatio);
+    LayeredImage image{int(w), int(h), {}};
+    image.channels.reserve(count);
+    Imf::FrameBuffer fb;
+    for (auto it = file.header().channels().begin(); it != file.header().channels().end(); ++it) {
+      auto& [name, values] = image.channels.emplace_back(it.name(), std::vector<float>());
+      values.resize(size_t(w) * size_t(h));
+      char* origin = reinterpret_cast<char*>(values.data()) -
+                     (size_t(dw.min.x) + size_t(dw.min.y) * size_t(w)) * sizeof(float);
+      fb.insert(name, Imf::Slice(Imf::FLOAT, origin, sizeof(float), sizeof(float) * size_t(w)));
+    }
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return image;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: not a readable EXR: {}", path.string(),
+                                 std::string(e.what()).substr(0, 200)));
+  }
+}
+
 Image readImage(const std::filesystem::path& path) {
   checkReadableFile(path, "image");
   // Read only, never written:

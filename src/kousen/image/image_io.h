@@ -1,6 +1,10 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "kousen/image/image.h"
 
@@ -27,6 +31,24 @@ constexpr int kMaxImageSide = 1 << 15;
 // InputError naming the file for a missing, unreadable, malformed or truncated image, and for one
 // whose header claims more pixels than the file could hold, before allocating them.
 Image readImage(const std::filesystem::path& path);
+
+// Named float channels of one size, as a multi-layer OpenEXR file holds them: "R", "G", "B" for
+// the beauty image, "albedo.R", "normal.X", "depth.Z" and so on for the layers beside it.
+struct LayeredImage {
+  int width = 0, height = 0;
+  std::vector<std::pair<std::string, std::vector<float>>> channels;
+  // The channel of that name, or null.
+  const std::vector<float>* find(std::string_view name) const;
+  // The channels `prefix`R, G, B (or X, Y, Z) as an image; throws InputError naming `path` and
+  // the first channel missing.
+  Image rgb(std::string_view prefix, const std::filesystem::path& path,
+            std::string_view names = "RGB") const;
+};
+
+// Writes the channels as 32-bit floats into one EXR file (ZIP-compressed), atomically.
+void writeLayeredExr(const LayeredImage& image, const std::filesystem::path& path);
+// Reads every channel of an EXR file as floats; throws InputError as readImage does.
+LayeredImage readLayeredExr(const std::filesystem::path& path);
 
 // Linear to 8-bit sRGB (the transfer function, rounded to nearest), and back.
 uint8_t encodeSrgb8(float linear);

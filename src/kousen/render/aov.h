@@ -31,7 +31,8 @@ class AovIntegrator final : public Integrator {
   // hitmask: (1,0,0) where the ray hits, else 0 (the lecture's first picture); depth: distance
   // from the eye (in every channel); normal: the unit shading normal; uv: (u, v, 0); albedo:
   // the diffuse colour. Misses give 0.
-  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const override;
+  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts,
+         Features* features) const override;
 
  private:
   const Scene& scene_;

@@ -14,13 +14,15 @@ namespace kousen {
 namespace {
 
 // The last character is the version of the sample sequence as well as of the layout: a film
-// may only be continued by the same sampler (2: one 1D pair per two draws, 2026-12-13).
-constexpr char kMagic[8] = {'K', 'O', 'U', 'S', 'E', 'N', 'C', '2'};
+// may only be continued by the same sampler (2: one 1D pair per two draws, 2026-12-13; 3: the
+// film's layers, 2026-12-22).
+constexpr char kMagic[8] = {'K', 'O', 'U', 'S', 'E', 'N', 'C', '3'};
 
 struct Header {
   char magic[8];
   uint32_t width, height;
   uint64_t fingerprint;
+  uint32_t layers, reserved;
 };
 
 }  // namespace
@@ -28,20 +30,22 @@ struct Header {
 void writeCheckpoint(const std::filesystem::path& path, const Film& film, uint64_t fingerprint) {
   replaceAtomically(path, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
-    Header h{{}, uint32_t(film.width), uint32_t(film.height), fingerprint};
+    Header h{{}, uint32_t(film.width), uint32_t(film.height), fingerprint, film.layers, 0};
     std::memcpy(h.magic, kMagic, 8);
     out.write(reinterpret_cast<const char*>(&h), sizeof h);
     out.write(reinterpret_cast<const char*>(film.sum.data()),
               std::streamsize(film.sum.size() * sizeof(Rgb)));
     out.write(reinterpret_cast<const char*>(film.samples.data()),
               std::streamsize(film.samples.size() * sizeof(uint32_t)));
+    out.write(reinterpret_cast<const char*>(film.extra.data()),
+              std::streamsize(film.extra.size() * sizeof(float)));
     out.flush();
     if (!out) throw std::runtime_error(fmt::format("{}: cannot write checkpoint", path.string()));
   });
 }
 
-Film readCheckpoint(const std::filesystem::path& path, uint64_t fingerprint, int width,
-                    int height) {
+Film readCheckpoint(const std::filesystem::path& path, uint64_t fingerprint, int width, int height,
+                    unsigned layers) {
   checkReadableFile(path, "checkpoint");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   const uint64_t size = uint64_t(in.tellg());
@@ -55,19 +59,23 @@ Film readCheckpoint(const std::filesystem::path& path, uint64_t fingerprint, int
         path.string()));
   if (!in || std::memcmp(h.magic, kMagic, 8) != 0)
     throw InputError(fmt::format("{}: not a Kousen checkpoint", path.string()));
-  if (h.fingerprint != fingerprint || int(h.width) != width || int(h.height) != height)
+  if (h.fingerprint != fingerprint || int(h.width) != width || int(h.height) != height ||
+      h.layers != layers)
     throw InputError(fmt::format(
         "{}: this checkpoint was made for another scene or other settings ({}x{}); resume with "
         "the same scene file and options",
         path.string(), h.width, h.height));
-  Film film(width, height);
-  const uint64_t expected = sizeof h + film.sum.size() * (sizeof(Rgb) + sizeof(uint32_t));
+  Film film(width, height, layers);
+  const uint64_t expected = sizeof h + film.sum.size() * (sizeof(Rgb) + sizeof(uint32_t)) +
+                            film.extra.size() * sizeof(float);
   if (size != expected)
     throw InputError(fmt::format("{}: damaged checkpoint ({} bytes, expected {})", path.string(),
                                  size, expected));
   in.read(reinterpret_cast<char*>(film.sum.data()), std::streamsize(film.sum.size() * sizeof(Rgb)));
   in.read(reinterpret_cast<char*>(film.samples.data()),
           std::streamsize(film.samples.size() * sizeof(uint32_t)));
+  in.read(reinterpret_cast<char*>(film.extra.data()),
+          std::streamsize(film.extra.size() * sizeof(float)));
   if (!in) throw InputError(fmt::format("{}: damaged checkpoint", path.string()));
   return film;
 }

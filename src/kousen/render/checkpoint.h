@@ -13,7 +13,8 @@ namespace kousen {
 void writeCheckpoint(const std::filesystem::path& path, const Film& film, uint64_t fingerprint);
 
 // Throws InputError when the file is not a checkpoint, is damaged, or was made for another
-// fingerprint or image size.
-Film readCheckpoint(const std::filesystem::path& path, uint64_t fingerprint, int width, int height);
+// fingerprint, image size or film layers.
+Film readCheckpoint(const std::filesystem::path& path, uint64_t fingerprint, int width, int height,
+                    unsigned layers = 0);
 
 }  // namespace kousen

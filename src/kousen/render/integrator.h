@@ -3,6 +3,7 @@
 
 #include "kousen/geometry/ray.h"
 #include "kousen/math/rgb.h"
+#include "kousen/render/features.h"
 #include "kousen/render/ray_counts.h"
 #include "kousen/sampling/sampler.h"
 
@@ -12,8 +13,10 @@ class Integrator {
  public:
   virtual ~Integrator() = default;
   // The value carried back along a camera ray (colour, or an AOV), with `sampler` for the
-  // random decisions of this sample. Must be thread-safe.
-  virtual Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const = 0;
+  // random decisions of this sample; with `features`, also what its first hit looks like
+  // (featuresAt; untouched for a miss). Must be thread-safe.
+  virtual Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts,
+                 Features* features) const = 0;
 };
 
 }  // namespace kousen

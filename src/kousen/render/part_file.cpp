@@ -14,13 +14,16 @@ namespace {
 
 // The last character is the version of the layout and of the sample sequence (as in
 // checkpoints: parts of one render must come from the same sampler).
-constexpr char kMagic[8] = {'K', 'O', 'U', 'S', 'E', 'N', 'P', '2'};
+// (3: the film's layers, 2026-12-22.)
+constexpr char kMagic[8] = {'K', 'O', 'U', 'S', 'E', 'N', 'P', '3'};
 
 struct Header {
   char magic[8];
   uint32_t width, height, spp;
   int32_t aov, part, parts;
   uint64_t fingerprint;
+  uint32_t layers, minSpp;
+  float noiseThreshold, reserved;
 };
 
 // Calls f(pixel index) for the part's pixels, tile by tile in row-major tile order.
@@ -41,13 +44,25 @@ void forEachPixel(const PartHeader& h, F&& f) {
 void writePart(const std::filesystem::path& path, const PartHeader& header, const Film& film) {
   replaceAtomically(path, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
-    Header h{{},         uint32_t(header.width), uint32_t(header.height), uint32_t(header.spp),
-             header.aov, header.tiles.part,      header.tiles.parts,      header.fingerprint};
+    Header h{{},
+             uint32_t(header.width),
+             uint32_t(header.height),
+             uint32_t(header.spp),
+             header.aov,
+             header.tiles.part,
+             header.tiles.parts,
+             header.fingerprint,
+             header.layers,
+             uint32_t(header.minSpp),
+             header.noiseThreshold,
+             0};
     std::memcpy(h.magic, kMagic, 8);
     out.write(reinterpret_cast<const char*>(&h), sizeof h);
     forEachPixel(header, [&](size_t i) {
       out.write(reinterpret_cast<const char*>(&film.sum[i]), sizeof(Rgb));
       out.write(reinterpret_cast<const char*>(&film.samples[i]), sizeof(uint32_t));
+      out.write(reinterpret_cast<const char*>(film.extraOf(i)),
+                std::streamsize(sizeof(float) * size_t(film.extraStride())));
     });
     out.flush();
     if (!out) throw std::runtime_error(fmt::format("{}: cannot write the part", path.string()));
@@ -68,22 +83,32 @@ PartHeader readPart(const std::filesystem::path& path, Film* film) {
         fmt::format("{}: this part was made by another version of Kousen", path.string()));
   constexpr uint32_t kMaxSide = 1 << 20;
   if (h.width == 0 || h.height == 0 || h.width > kMaxSide || h.height > kMaxSide || h.parts < 1 ||
-      h.part < 0 || h.part >= h.parts || h.spp == 0)
+      h.part < 0 || h.part >= h.parts || h.spp == 0 || h.layers > (kStatistics | kFeatures) ||
+      !(h.noiseThreshold >= 0) ||
+      (h.noiseThreshold > 0 && (h.minSpp == 0 || !(h.layers & kStatistics))))
     throw InputError(fmt::format("{}: damaged part (header)", path.string()));
-  PartHeader header{int(h.width),  int(h.height), int(h.spp),
-                    h.fingerprint, h.aov,         TileSet{h.part, h.parts}};
+  PartHeader header{
+      int(h.width), int(h.height),    int(h.spp),   h.fingerprint, h.aov, TileSet{h.part, h.parts},
+      h.layers,     h.noiseThreshold, int(h.minSpp)};
   const uint64_t pixels = header.tiles.pixels(header.width, header.height);
-  if (size != sizeof h + pixels * (sizeof(Rgb) + sizeof(uint32_t)))
+  const uint64_t perPixel =
+      sizeof(Rgb) + sizeof(uint32_t) + sizeof(float) * uint64_t(Film::extraStride(h.layers));
+  if (size != sizeof h + pixels * perPixel)
     throw InputError(fmt::format("{}: damaged part ({} bytes, expected {})", path.string(), size,
-                                 sizeof h + pixels * (sizeof(Rgb) + sizeof(uint32_t))));
+                                 sizeof h + pixels * perPixel));
   if (!film) return header;
-  if (film->width != header.width || film->height != header.height)
-    throw std::logic_error("readPart: the film is not the part's size");
+  if (film->width != header.width || film->height != header.height || film->layers != header.layers)
+    throw std::logic_error("readPart: the film is not the part's size or layers");
   bool unfinished = false;
   forEachPixel(header, [&](size_t i) {
     in.read(reinterpret_cast<char*>(&film->sum[i]), sizeof(Rgb));
     in.read(reinterpret_cast<char*>(&film->samples[i]), sizeof(uint32_t));
-    unfinished |= film->samples[i] != h.spp;
+    in.read(reinterpret_cast<char*>(film->extraOf(i)),
+            std::streamsize(sizeof(float) * size_t(film->extraStride())));
+    // An adaptive render's pixels may stop anywhere from its minimum on.
+    unfinished |= h.noiseThreshold > 0
+                      ? film->samples[i] < std::min(h.minSpp, h.spp) || film->samples[i] > h.spp
+                      : film->samples[i] != h.spp;
   });
   if (!in) throw InputError(fmt::format("{}: damaged part", path.string()));
   if (unfinished)

@@ -18,9 +18,12 @@ struct PartHeader {
   uint64_t fingerprint = 0;  // of the scene's files and the options (not of the part)
   int aov = 0;               // 0: colour; else the AOV's value + 1
   TileSet tiles;
+  unsigned layers = 0;  // the film's (FilmLayers)
+  float noiseThreshold = 0;
+  int minSpp = 0;
 };
 
-// Writes the part's pixels of `film` (every one of them must have its spp samples), atomically.
+// Writes the part's pixels of `film` (every one of them finished), atomically.
 void writePart(const std::filesystem::path& path, const PartHeader& header, const Film& film);
 
 // Reads a part's header, checking the file's size against it, and with `film` (of the header's

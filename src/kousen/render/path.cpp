@@ -73,7 +73,8 @@ Rgb PathIntegrator::directLight(const SurfaceInteraction& si, const Frame& frame
   return sum + f * le * (cosine * weight / pdf);
 }
 
-Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const {
+Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts,
+                       Features* features) const {
   ++counts.camera;
   Rgb radiance{0.0f}, beta{1.0f};
   Ray ray = cameraRay;
@@ -108,6 +109,7 @@ Rgb PathIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts
     }
     const Material& m = *hit->material();
     const SurfaceInteraction si = hit->surface(ray, m.usesUv());
+    if (depth == 0 && features) *features = featuresAt(*hit, ray, si);
     if (const Rgb le = m.emitted(si.ng, -ray.d); maxComponent(le) > 0) {
       float weight = 1;
       if (!delta && strategy_ == Strategy::kLightOnly)

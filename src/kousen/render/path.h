@@ -26,7 +26,8 @@ class PathIntegrator final : public Integrator {
   enum class Strategy { kMis, kLightOnly, kBsdfOnly };
 
   explicit PathIntegrator(const Scene& scene, Strategy strategy = Strategy::kMis);
-  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const override;
+  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts,
+         Features* features) const override;
 
   // The emitters light sampling chooses from (a mesh's emissive triangles each one).
   size_t emitterCount() const { return emitters_.size(); }

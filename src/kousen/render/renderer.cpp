@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
 
 #include "kousen/math/hash.h"
 #include "kousen/util/parallel.h"
@@ -35,12 +36,25 @@ std::vector<int> tilesOf(const RenderJob& job) {
   return tiles;
 }
 
+bool pixelConverged(const Film& film, size_t pixel, float threshold) {
+  const uint32_t n = film.samples[pixel];
+  if (n < 2) return false;
+  const Rgb variance = film.varianceOfMean(pixel), mean = film.sum[pixel] / float(n);
+  const float deviation = std::sqrt(maxComponent(variance));
+  return deviation < threshold * std::max(maxComponent(mean), 0.01f);
+}
+
 RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
                       Film& film, std::span<const int> tiles, uint32_t end,
                       RenderProgress* progress) {
   RayCounts total;
   std::mutex countsMutex;
   auto cancelled = [&] { return job.cancel && job.cancel->load(std::memory_order_relaxed); };
+  const bool wantsFeatures = film.layers & kFeatures;
+  const bool adaptive = job.noiseThreshold > 0;
+  if (adaptive && !(film.layers & kStatistics))
+    throw std::logic_error("renderTiles: adaptive sampling needs a film with kStatistics");
+  const uint32_t minSpp = uint32_t(std::max(1, job.minSpp));
   auto renderTile = [&](int tile) {
     const PixelRect r = tileRect(job, tile);
     RayCounts counts;
@@ -51,6 +65,9 @@ RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const 
         const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
         // From the pixel's own count: a resumed film may be ragged.
         for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
+          if (adaptive && film.samples[i] % minSpp == 0 && film.samples[i] &&
+              pixelConverged(film, i, job.noiseThreshold))
+            break;
           // The position in the pixel, the lens (if any), then the integrator. Sobol points are
           // stratified in every 2^a × 2^b grid: an edge parallel to the image axes (the
           // Cornell box's) is resolved far better than by jitter in a √spp × √spp grid.
@@ -62,12 +79,13 @@ RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const 
           const Vec2 lens = camera.hasLens() ? sampler.get2D() : Vec2{0.5f, 0.5f};
           Ray ray = camera.pixelRay(x, y, offset, lens);
           if (job.motionBlur) ray.time = sampler.get1D();
-          const Rgb value = integrator.li(ray, sampler, counts) * f.weight;
+          Features features;
+          const Rgb value =
+              integrator.li(ray, sampler, counts, wantsFeatures ? &features : nullptr) * f.weight;
           // A NaN or infinite sample would spoil the pixel for good: it counts as black.
-          if (isFinite(value))
-            film.sum[i] += value;
-          else
-            ++counts.nonFiniteSamples;
+          const bool finite = isFinite(value);
+          if (!finite) ++counts.nonFiniteSamples;
+          film.add(i, finite ? value : Rgb{0.0f}, features, f.weight);
         }
       }
     if (progress) progress->samplesDone += added;
@@ -129,7 +147,7 @@ RayCounts render(const Camera& camera, const Integrator& integrator, const Rende
 }
 
 RenderResult render(const Camera& camera, const Integrator& integrator, const RenderJob& job) {
-  Film film(job.width, job.height);
+  Film film(job.width, job.height, job.layers);
   const RayCounts rays = render(camera, integrator, job, film);
   return {film.resolve(), rays};
 }

@@ -47,7 +47,20 @@ struct RenderJob {
   // Called between passes (no tile is running then), e.g. to save a checkpoint.
   std::function<void(const Film&)> afterPass = {};
   TileSet tiles = {};  // the tiles to render (kousen render --part); the others stay empty
+  // What the film gathers besides colour (FilmLayers); adaptive sampling needs kStatistics.
+  unsigned layers = 0;
+  // Adaptive sampling (--noise-threshold): > 0 stops a pixel once it has at least minSpp
+  // samples and its relative error is below this (pixelConverged); spp is then the cap.
+  float noiseThreshold = 0;
+  int minSpp = 16;
 };
+
+// Whether pixel `pixel` of `film` (with kStatistics) may stop at the samples it has: the
+// standard deviation of its mean, in its noisiest channel, relative to its brightest channel's
+// mean (or to 0.01, for dark pixels), is below `threshold`. Asked only when the count is a
+// multiple of minSpp (see renderTiles), so the answer is a function of the pixel's own samples:
+// the same on any thread count, and again after a resume.
+bool pixelConverged(const Film& film, size_t pixel, float threshold);
 
 // Shared with a reporter thread: how many samples are finished.
 struct RenderProgress {
@@ -68,7 +81,9 @@ std::vector<int> tilesOf(const RenderJob& job);
 // cancelled), the tiles in parallel on job.threads workers. Sample s of a pixel is placed by
 // its Sampler (pixel seed, s) and added to the pixel's sum in index order, so a pixel's value
 // depends only on the job, the scene and how many samples it has, not on which thread, pass or
-// process took them.
+// process took them. With job.noiseThreshold, a pixel stops early at the first multiple of
+// job.minSpp where pixelConverged says so (an interrupted or resumed pixel asks again at its
+// next multiple: the same answers as a render that ran through).
 RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
                       Film& film, std::span<const int> tiles, uint32_t end,
                       RenderProgress* progress = nullptr);

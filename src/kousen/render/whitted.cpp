@@ -13,9 +13,10 @@ namespace {
 constexpr int kMaxShadowCrossings = 64;
 }  // namespace
 
-Rgb WhittedIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const {
+Rgb WhittedIntegrator::li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts,
+                          Features* features) const {
   ++counts.camera;
-  Tree tree{.budget = scene_.settings.rayTreeBudget};
+  Tree tree{.budget = scene_.settings.rayTreeBudget, .features = features};
   const Rgb c = trace(cameraRay, 0, Rgb{1.0f}, tree, sampler, counts);
   counts.truncatedTrees += tree.truncated;
   return c;
@@ -92,6 +93,7 @@ Rgb WhittedIntegrator::trace(const Ray& ray, int depth, const Rgb& weight, Tree&
   if (!hit) return scene_.escaped(ray.d);
   const Material& m = *hit->material();
   const SurfaceInteraction si = hit->surface(ray, m.usesUv());
+  if (depth == 0 && tree.features) *tree.features = featuresAt(*hit, ray, si);
   const Vec3 d = normalize(ray.d);
   const Vec3 toEye = -d;
   const Vec3 n = faceForward(si.ns, toEye);  // shade the side the ray sees

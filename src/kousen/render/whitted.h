@@ -19,7 +19,8 @@ struct SurfaceInteraction;
 class WhittedIntegrator final : public Integrator {
  public:
   explicit WhittedIntegrator(const Scene& scene) : scene_(scene), emitters_(*scene.aggregate) {}
-  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts) const override;
+  Rgb li(const Ray& cameraRay, Sampler& sampler, RayCounts& counts,
+         Features* features) const override;
 
   // What fraction of a light's intensity reaches `si` along `shadowRay` (1 unblocked, 0 by an
   // opaque occluder, filtered by see-through and refracting occluders in between).
@@ -29,6 +30,7 @@ class WhittedIntegrator final : public Integrator {
   struct Tree {
     int budget;
     bool truncated = false;
+    Features* features = nullptr;  // what the camera ray's hit looks like, when asked
   };
   Rgb trace(const Ray& ray, int depth, const Rgb& weight, Tree& tree, Sampler& sampler,
             RayCounts& counts) const;
