@@ -1,4 +1,4 @@
-add_executable(kousen kousen/main.cpp kousen/progress.cpp kousen/render_command.cpp kousen/render_setup.cpp kousen/render_output.cpp kousen/merge_command.cpp kousen/trace_command.cpp kousen/compare_command.cpp kousen/convert_command.cpp kousen/interrupts.cpp)
+add_executable(kousen kousen/main.cpp kousen/progress.cpp kousen/render_command.cpp kousen/render_setup.cpp kousen/render_output.cpp kousen/merge_command.cpp kousen/denoise_command.cpp kousen/trace_command.cpp kousen/compare_command.cpp kousen/convert_command.cpp kousen/interrupts.cpp)
 target_link_libraries(kousen PRIVATE kousen_core CLI11::CLI11 fmt::fmt)
 target_compile_definitions(kousen PRIVATE KOUSEN_VERSION="${PROJECT_VERSION}"
   KOUSEN_HAVE_MPI=${KOUSEN_HAVE_MPI})

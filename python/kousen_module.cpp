@@ -22,6 +22,8 @@
 #include "kousen/image/compare.h"
 #include "kousen/image/image_io.h"
 #include "kousen/rays/ray_batch.h"
+#include "kousen/render/denoise.h"
+#include "kousen/render/film_layers.h"
 #include "kousen/render/scene_render.h"
 #include "kousen/scene/mesh_file.h"
 #include "kousen/scene/scene_loader.h"
@@ -136,10 +138,33 @@ class ProgressLine {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), shown_{};
 };
 
-py::array_t<float> renderScene(const Scene& sceneIn, std::optional<int> spp,
-                               std::optional<int> threads, std::optional<uint64_t> seed,
-                               std::optional<double> time, std::optional<std::string> aovName,
-                               const py::object& progress) {
+// The layers of a render as arrays by name: "colour" (height, width, 3), "albedo", "normal",
+// "variance" (height, width, 3), "depth", "samples" (height, width).
+py::dict layerArrays(const Image& colour, const Film& film, const std::vector<Layer>& layers) {
+  const LayeredImage image = layeredImage(colour, film, layers, 0, 0, film.width, film.height);
+  py::dict out;
+  out["colour"] = toArray(colour);
+  for (Layer layer : layers) {
+    const std::string name(nameOf(layer));
+    if (layer == Layer::kDepth || layer == Layer::kSamples) {
+      py::array_t<float> a({film.height, film.width});
+      const std::vector<float>& values =
+          *image.find(layer == Layer::kDepth ? "depth.Z" : "samples");
+      std::copy(values.begin(), values.end(), a.mutable_data());
+      out[name.c_str()] = a;
+    } else {
+      out[name.c_str()] =
+          toArray(image.rgb(name + ".", "<render>", layer == Layer::kNormal ? "XYZ" : "RGB"));
+    }
+  }
+  return out;
+}
+
+py::object renderScene(const Scene& sceneIn, std::optional<int> spp, std::optional<int> threads,
+                       std::optional<uint64_t> seed, std::optional<double> time,
+                       std::optional<std::string> aovName, const py::object& progress,
+                       std::optional<float> noiseThreshold, int minSpp, bool denoised,
+                       const std::vector<std::string>& layerNames) {
   // The settings this call changes, on a copy of the settings only (the scene is shared).
   RenderSettings settings = sceneIn.settings;
   if (spp) {
@@ -158,8 +183,26 @@ py::array_t<float> renderScene(const Scene& sceneIn, std::optional<int> spp,
       throw py::value_error(unknownNameMessage(Names<Aov>::kWhat, *aovName, names));
     }
   }
+  std::vector<Layer> layers;
+  for (const std::string& name : layerNames) {
+    const auto layer = valueNamed<Layer>(name);
+    if (!layer) {
+      const auto names = namesOf<Layer>();
+      throw py::value_error(unknownNameMessage(Names<Layer>::kWhat, name, names));
+    }
+    layers.push_back(*layer);
+  }
+  if (noiseThreshold && !(*noiseThreshold > 0 && *noiseThreshold <= 1))
+    throw py::value_error("noise_threshold must be in (0, 1]");
+  if (minSpp < 2) throw py::value_error(fmt::format("min_spp must be at least 2, got {}", minSpp));
+  if (aov && (denoised || noiseThreshold || !layers.empty()))
+    throw py::value_error("an AOV render takes no noise_threshold, denoise or layers");
   const Scene& scene = sceneIn;
   RenderJob job = jobFor(scene);
+  job.noiseThreshold = noiseThreshold.value_or(0);
+  job.minSpp = std::min(minSpp, settings.spp);
+  job.layers = filmLayersFor(layers) | (noiseThreshold ? kStatistics : 0u) |
+               (denoised ? kStatistics | kFeatures : 0u);
   job.spp = settings.spp;
   job.seed = settings.seed;
   if (time && *time > 0 && !spp) job.spp = Limits{}.spp;  // time alone: as many samples as fit
@@ -170,7 +213,7 @@ py::array_t<float> renderScene(const Scene& sceneIn, std::optional<int> spp,
   const Camera camera = scene.camera.make(job.width, job.height);
   const std::unique_ptr<Integrator> integrator = integratorFor(scene, aov);
 
-  Film film(job.width, job.height);
+  Film film(job.width, job.height, job.layers);
   RenderProgress counter;
   std::mutex mutex;
   std::condition_variable finished;
@@ -213,7 +256,13 @@ py::array_t<float> renderScene(const Scene& sceneIn, std::optional<int> spp,
   }
   worker.join();
   if (error) std::rethrow_exception(error);
-  return toArray(film.resolve());
+  Image colour;
+  {
+    py::gil_scoped_release release;
+    colour = denoised ? denoise(denoiseInput(film), {.threads = job.threads}) : film.resolve();
+  }
+  if (layers.empty()) return toArray(colour);
+  return layerArrays(colour, film, layers);
 }
 
 struct Mesh {
@@ -342,8 +391,11 @@ PYBIND11_MODULE(kousen, m) {
                              [](const Scene& s) { return s.aggregate->primitives().size(); })
       .def("render", &renderScene, py::arg("spp") = py::none(), py::arg("threads") = py::none(),
            py::arg("seed") = py::none(), py::arg("time") = py::none(), py::arg("aov") = py::none(),
-           py::arg("progress") = false,
-           "Render into a float32 array (height, width, 3) of linear values");
+           py::arg("progress") = false, py::arg("noise_threshold") = py::none(),
+           py::arg("min_spp") = 16, py::arg("denoise") = false,
+           py::arg("layers") = std::vector<std::string>{},
+           "Render into a float32 array (height, width, 3) of linear values; with layers, a dict "
+           "of arrays: colour and each layer");
 
   m.def("load", &load, py::arg("path"),
         "Load a Kousen JSON, pbrt-v4 or Mitsuba 3 scene (by extension); keyword arguments set "

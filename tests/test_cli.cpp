@@ -459,6 +459,70 @@ TEST(Parts, MergedPartsAreTheOneProcessImage) {
   }
 }
 
+// One render writes the image and its layers into one EXR; kousen denoise reads it back and gives
+// what --denoise gives; adaptive parts merge to the one-process image, layers and all.
+TEST(Layers, MultiLayerExrDenoiseAndAdaptiveSamplingFromTheCommandLine) {
+  const std::string scene = KOUSEN_SOURCE_DIR "/scenes/cornell-box-path.json";
+  const std::string size = " --width 48 --height 40 --spp 16 --threads 2 -q ";
+  const fs::path layered = temp("kousen-layers.exr"), denoised = temp("kousen-denoised.exr");
+  const fs::path again = temp("kousen-denoised-again.exr"), plain = temp("kousen-plain.exr");
+  ASSERT_EQ(kousen("render " + scene + size + "-o " + plain.string()).status, 0);
+  CliRun r = kousen("render " + scene + size + "--layers albedo,normal,depth,variance,samples -o " +
+                    layered.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const LayeredImage image = readLayeredExr(layered);
+  EXPECT_EQ(image.channels.size(), 14u);
+  EXPECT_TRUE(image.rgb("", layered).pixels == readImage(plain).pixels);  // the same beauty
+  r = kousen("render " + scene + size + "--denoise -o " + denoised.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = kousen("denoise " + layered.string() + " --threads 1 -o " + again.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(readImage(again).pixels == readImage(denoised).pixels);
+  EXPECT_FALSE(readImage(again).pixels == readImage(plain).pixels);
+  EXPECT_EQ(readLayeredExr(again).channels.size(), 14u);  // the other layers kept
+
+  // Refusals name the problem.
+  auto refused = [&](const std::string& args, const std::string& message) {
+    const CliRun bad = kousen(args);
+    EXPECT_EQ(bad.status, 2) << args;
+    EXPECT_NE(bad.err.find(message), std::string::npos) << bad.err;
+  };
+  refused("render " + scene + size + "--layers albedo -o " + temp("x.png").string(),
+          "name the output .exr");
+  refused("render " + scene + size + "--layers bogus -o " + layered.string(), "bogus");
+  refused("render " + scene + size + "--aov depth --denoise -o " + layered.string(),
+          "renders data, not colour");
+  refused("render " + scene + size + "--noise-threshold 0.1 --min-spp 32 -o " + layered.string(),
+          "--min-spp 32 is more than --spp 16");
+  refused("denoise " + plain.string() + " -o " + again.string(), "has no channel variance.R");
+
+  // Adaptive sampling: the stats say how the samples spread; parts merge bit for bit.
+  const std::string adaptive =
+      " --width 40 --height 36 --spp 64 --threads 2 -q "
+      "--noise-threshold 0.05 --min-spp 8 --layers samples,variance ";
+  const fs::path full = temp("kousen-adaptive.exr"), stats = temp("kousen-adaptive.json");
+  r = kousen("render " + scene + adaptive + "--stats " + stats.string() + " -o " + full.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(readFile(stats));
+  EXPECT_LT(s["mean_spp"].get<double>(), 64);
+  EXPECT_EQ(s["samples_per_pixel"]["min"].get<int>(), 8);
+  EXPECT_EQ(s["samples_per_pixel"]["max"].get<int>(), 64);
+  EXPECT_EQ(s["adaptive"]["min_spp"].get<int>(), 8);
+  std::string parts;
+  for (int i = 1; i <= 3; ++i) {
+    const fs::path part = temp(fmt::format("kousen-adaptive-{}.kpart", i));
+    r = kousen(fmt::format("render {}{}--part {}/3 -o {}", scene, adaptive, i, part.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    parts += " " + part.string();
+  }
+  const fs::path merged = temp("kousen-adaptive-merged.exr");
+  r = kousen("merge" + parts + " -o " + merged.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const LayeredImage a = readLayeredExr(full), b = readLayeredExr(merged);
+  for (const char* name : {"R", "G", "B", "samples", "variance.G"})
+    EXPECT_TRUE(*a.find(name) == *b.find(name)) << name;
+}
+
 // --pixels renders a window alone (pbrt's pixel bounds): the same pixels, bit for bit, as that
 // region of the whole render.
 TEST(Parts, APixelWindowIsThatRegionOfTheFullRender) {

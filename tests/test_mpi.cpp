@@ -51,8 +51,13 @@ TEST(Mpi, RanksGiveTheOneProcessImage) {
   }
   // An AOV, a window and a part go over ranks too.
   const std::string scene = KOUSEN_SOURCE_DIR "/scenes/cornell-box-path.json";
-  for (const std::string extra : {"--aov albedo", "--pixels 3,5,37,30"}) {
-    const fs::path one = temp("kousen-mpi-one.pfm"), ranks = temp("kousen-mpi-ranks.pfm");
+  // And adaptive sampling with its layers and the denoiser (.exr files: the same bytes too).
+  for (const std::string extra :
+       {"--aov albedo", "--pixels 3,5,37,30",
+        "--noise-threshold 0.2 --min-spp 2 --denoise --layers samples,variance,albedo"}) {
+    const bool exr = extra.find("--layers") != std::string::npos;
+    const fs::path one = temp(exr ? "kousen-mpi-one.exr" : "kousen-mpi-one.pfm");
+    const fs::path ranks = temp(exr ? "kousen-mpi-ranks.exr" : "kousen-mpi-ranks.pfm");
     ASSERT_EQ(kousen("render " + scene + kSize + extra + " -o " + one.string()).status, 0);
     const CliRun r = kousenOnRanks(3, "render " + scene + kSize + extra + " -o " + ranks.string());
     ASSERT_EQ(r.status, 0) << r.err;

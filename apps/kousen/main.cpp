@@ -5,11 +5,13 @@
 
 #include "compare_command.h"
 #include "convert_command.h"
+#include "denoise_command.h"
 #include "kousen/rays/ray_batch.h"
 #if KOUSEN_HAVE_MPI
 #include "kousen/distributed/mpi_world.h"
 #endif
 #include "kousen/render/aov.h"
+#include "kousen/render/film_layers.h"
 #include "kousen/scene/scene_loader.h"
 #include "merge_command.h"
 #include "render_command.h"
@@ -110,6 +112,25 @@ int main(int argc, char** argv) {
   render->add_option("--pixels", o.pixels,
                      "Render and write only the window X0,Y0,X1,Y1 (columns and rows from the top "
                      "left, X1 and Y1 excluded), as pbrt's pixel bounds");
+  render
+      ->add_option("--layers", o.layers,
+                   "Write these layers beside the image into the output EXR, from the same render: "
+                   "albedo, normal, depth, variance, samples (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(choices<kousen::Layer>()))
+      ->allow_extra_args(false);
+  render
+      ->add_option("--noise-threshold", o.noiseThreshold,
+                   "Adaptive sampling: a pixel stops once the relative error of its mean is below "
+                   "this (e.g. 0.01); --spp is the cap")
+      ->check(CLI::Range(0.0f, 1.0f));
+  render
+      ->add_option("--min-spp", o.minSpp,
+                   "Adaptive sampling: the samples every pixel takes first, and between its tests "
+                   "(default 16)")
+      ->check(CLI::Range(2, 1 << 20));
+  render->add_flag("--denoise", o.denoise,
+                   "Denoise the image (feature-guided first-order regression, docs/denoising.md)");
   render->add_option("--part", o.part,
                      "Render the I-th of N disjoint sets of tiles (I/N, 1 <= I <= N) into a .kpart "
                      "file for kousen merge");
@@ -164,6 +185,18 @@ int main(int argc, char** argv) {
   merge->add_option("parts", m.parts, "Every part of the render (.kpart)")->required();
   merge->add_option("-o,--output", m.output, "Output image: .png, .exr or .pfm")->required();
 
+  kousen::DenoiseCommandOptions d;
+  CLI::App* denoise = app.add_subcommand(
+      "denoise", "Denoise a multi-layer EXR (kousen render --layers albedo,normal,depth,variance)");
+  denoise->add_option("image", d.input, "Multi-layer EXR")->required();
+  denoise
+      ->add_option("-o,--output", d.output,
+                   "Output image: .exr (with the input's layers), .png "
+                   "or .pfm")
+      ->required();
+  denoise->add_option("--threads", d.threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 4096));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -174,6 +207,7 @@ int main(int argc, char** argv) {
   if (rays->parsed()) return kousen::runRays(r);
   if (compare->parsed()) return kousen::runCompare(c);
   if (merge->parsed()) return kousen::runMerge(m);
+  if (denoise->parsed()) return kousen::runDenoise(d);
   if (convert->parsed()) return kousen::runConvert(v);
 #if KOUSEN_HAVE_MPI
   // Under mpirun (or srun) every rank runs the render: MPI_Init only then.

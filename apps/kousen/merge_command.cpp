@@ -6,6 +6,7 @@
 
 #include "exit_status.h"
 #include "kousen/image/image_io.h"
+#include "kousen/render/film_layers.h"
 #include "kousen/render/part_file.h"
 #include "kousen/util/error.h"
 #include "render_output.h"
@@ -23,7 +24,8 @@ int runMerge(const MergeOptions& o) {
       const PartHeader& h = headers[k];
       if (h.fingerprint != first.fingerprint || h.width != first.width ||
           h.height != first.height || h.spp != first.spp || h.aov != first.aov ||
-          h.tiles.parts != first.tiles.parts)
+          h.tiles.parts != first.tiles.parts || h.layers != first.layers ||
+          h.noiseThreshold != first.noiseThreshold || h.minSpp != first.minSpp)
         throw InputError(fmt::format(
             "{}: belongs to another render than {} (another scene, scene file contents, options "
             "or number of parts)",
@@ -41,10 +43,19 @@ int runMerge(const MergeOptions& o) {
       throw InputError(fmt::format("part{} {} of {} {} missing: every part is needed",
                                    several ? "s" : "", missing, first.tiles.parts,
                                    several ? "are" : "is"));
-    Film film(first.width, first.height);
+    Film film(first.width, first.height, first.layers);
     for (const std::string& p : o.parts) readPart(p, &film);
-    writeRenderedImage(film.resolve(), o.output,
-                       first.aov ? std::optional(Aov(first.aov - 1)) : std::nullopt);
+    // Into an EXR go all the layers the parts gathered.
+    std::vector<Layer> layers;
+    if (first.layers & kFeatures) layers = {Layer::kAlbedo, Layer::kNormal, Layer::kDepth};
+    if (first.layers & kStatistics) layers.push_back(Layer::kVariance);
+    if (first.noiseThreshold > 0) layers.push_back(Layer::kSamples);
+    if (!layers.empty() && imageFormatFor(o.output) == ImageFormat::kExr)
+      writeLayeredExr(layeredImage(film.resolve(), film, layers, 0, 0, film.width, film.height),
+                      o.output);
+    else
+      writeRenderedImage(film.resolve(), o.output,
+                         first.aov ? std::optional(Aov(first.aov - 1)) : std::nullopt);
     return 0;
   });
 }

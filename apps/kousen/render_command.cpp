@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -16,6 +18,8 @@
 #include "kousen/math/hash.h"
 #include "kousen/render/aov.h"
 #include "kousen/render/checkpoint.h"
+#include "kousen/render/denoise.h"
+#include "kousen/render/film_layers.h"
 #include "kousen/render/part_file.h"
 #include "kousen/render/renderer.h"
 #include "kousen/util/atomic_file.h"
@@ -36,7 +40,7 @@ namespace {
 // file the scene read counts (the scene file, its includes, meshes, textures), so a mesh edited
 // between two runs is another scene, and so is a scene with other -D values. `files` gets a line
 // "hash path" for each file (the ranks of an MPI render compare them).
-uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov,
+uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov, const RenderJob& job,
                      const std::vector<std::string>& overrides, std::string* files) {
   uint64_t h = 0x6b6f7573656eull;  // "kousen"
   std::vector<char> buffer(1 << 16);
@@ -61,11 +65,34 @@ uint64_t fingerprint(const Scene& scene, const std::optional<Aov>& aov,
   }
   const RenderSettings& s = scene.settings;
   for (uint64_t v : {uint64_t(s.width), uint64_t(s.height), uint64_t(s.spp), s.seed,
-                     uint64_t(s.maxDepth), uint64_t(aov ? int(*aov) + 1 : 0)})
+                     uint64_t(s.maxDepth), uint64_t(aov ? int(*aov) + 1 : 0), uint64_t(job.layers),
+                     uint64_t(std::bit_cast<uint32_t>(job.noiseThreshold)), uint64_t(job.minSpp)})
     h = hashCombine(h, v);
   for (const std::string& o : overrides)  // -D values change the scene as an edit would
     for (char c : o + '\n') h = hashCombine(h, uint8_t(c));
   return h;
+}
+
+// How many samples the pixels took: with adaptive sampling a distribution, not one number.
+nlohmann::json samplesJson(const Film& film, const RenderJob& job) {
+  std::vector<uint32_t> counts;
+  for (int y = 0; y < job.height; ++y)
+    for (int x = 0; x < job.width; ++x)
+      if (job.tiles.hasPixel(x, y, job.width))
+        counts.push_back(film.samples[size_t(y) * size_t(job.width) + size_t(x)]);
+  if (counts.empty()) return {};
+  std::sort(counts.begin(), counts.end());
+  auto at = [&](double q) {
+    return counts[std::min(counts.size() - 1, size_t(q * counts.size()))];
+  };
+  // Pixels by powers of two: "16" counts those with 16 to 31 samples.
+  nlohmann::json histogram = nlohmann::json::object();
+  for (uint32_t n : counts) {
+    const std::string bin = std::to_string(n ? std::bit_floor(n) : 0);
+    histogram[bin] = histogram.value(bin, 0) + 1;
+  }
+  return {{"min", counts.front()}, {"p10", at(0.1)},       {"median", at(0.5)},
+          {"p90", at(0.9)},        {"max", counts.back()}, {"by_power_of_two", histogram}};
 }
 
 nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double seconds,
@@ -94,7 +121,7 @@ nlohmann::json statsJson(const RenderResult& r, const RenderJob& job, double sec
 class Autosave {
  public:
   Autosave(const RenderOptions& o, std::string checkpoint, uint64_t fingerprint,
-           std::function<void(Image)> writeOutput)
+           std::function<void(const Film&)> writeOutput)
       : options_(o),
         checkpoint_(std::move(checkpoint)),
         fingerprint_(fingerprint),
@@ -106,7 +133,7 @@ class Autosave {
       lastSave_ = Clock::now();
     }
     if (options_.previewEvery > 0 && since(lastPreview_) >= options_.previewEvery) {
-      writeOutput_(film.resolve());  // atomically, like the final image
+      writeOutput_(film);  // atomically, like the final image
       lastPreview_ = Clock::now();
     }
   }
@@ -119,7 +146,7 @@ class Autosave {
   const RenderOptions& options_;
   std::string checkpoint_;
   uint64_t fingerprint_;
-  std::function<void(Image)> writeOutput_;
+  std::function<void(const Film&)> writeOutput_;
   Clock::time_point lastSave_ = Clock::now(), lastPreview_ = lastSave_;
 };
 
@@ -189,6 +216,8 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
   return withExitStatus(who, [&] {
     std::optional<Aov> aov;
     if (!o.aov.empty()) aov = valueNamed<Aov>(o.aov);  // CLI11 already checked the name
+    std::vector<Layer> layers;
+    for (const std::string& name : o.layers) layers.push_back(*valueNamed<Layer>(name));
     const std::optional<TileSet> part = partOf(o);
     // By default beside the working folder, named after the scene (and the part).
     const std::string stem = std::filesystem::path(o.scene).stem().string();
@@ -208,11 +237,15 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     job.cancel = &interrupts.requested();
     job.tiles = part.value_or(TileSet{});
     applyWindow(o, s.width, s.height, job.tiles);
+    job.noiseThreshold = o.noiseThreshold;
+    job.minSpp = o.noiseThreshold > 0 ? std::min(o.minSpp, s.spp) : 0;
+    job.layers = filmLayersFor(layers) | (o.noiseThreshold > 0 ? kStatistics : 0u) |
+                 (o.denoise ? kStatistics | kFeatures : 0u);
     const TileSet& w = job.tiles;
     const bool windowed = !o.pixels.empty();
     const Camera camera = scene.camera.make(s.width, s.height);
     const std::unique_ptr<Integrator> integrator = integratorFor(scene, aov);
-    checkMemory(o, scene, limits.memoryBytes);
+    checkMemory(o, scene, limits.memoryBytes, job.layers);
 
     const std::string checkpointPath = o.checkpoint.empty() ? o.resume : o.checkpoint;
     // Reading every input again costs time only renders that checkpoint, make parts or spread
@@ -220,7 +253,7 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     std::string files;
     const uint64_t scenePrint = checkpointPath.empty() && !part && !world
                                     ? 0
-                                    : fingerprint(scene, aov, o.overrides, &files);
+                                    : fingerprint(scene, aov, job, o.overrides, &files);
 #if KOUSEN_HAVE_MPI
     if (world) {
       // And the options: every rank must render the same tiles of the same image.
@@ -229,8 +262,8 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
       for (int v : {t.part, t.parts, t.x0, t.y0, t.x1, t.y1})
         options = hashCombine(options, uint64_t(v));
       files += fmt::format(
-          "{:016x} set of options (size, samples, seed, depth, AOV, -D, --part, "
-          "--pixels)\n",
+          "{:016x} set of options (size, samples, seed, depth, AOV, layers, noise threshold, -D, "
+          "--part, --pixels)\n",
           options);
       checkRanksAgree(*world, files);
       if (worker) {
@@ -243,20 +276,35 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     const uint64_t print =
         part ? hashCombine(hashCombine(scenePrint, uint64_t(part->part)), uint64_t(part->parts))
              : scenePrint;
-    Film film = o.resume.empty() ? Film(s.width, s.height)
-                                 : readCheckpoint(o.resume, print, s.width, s.height);
-    auto writeOutput = [&](Image image) {
-      writeRenderedImage(windowed ? image.cropped(w.x0, w.y0, w.x1, w.y1) : std::move(image),
-                         output, aov);
+    Film film = o.resume.empty() ? Film(s.width, s.height, job.layers)
+                                 : readCheckpoint(o.resume, print, s.width, s.height, job.layers);
+    double denoiseSeconds = 0;
+    // Previews are written as they are; the final image denoised when asked.
+    auto write = [&](const Film& f, bool final) {
+      Image image = f.resolve();
+      if (final && o.denoise) {
+        const auto start = std::chrono::steady_clock::now();
+        image = denoise(denoiseInput(f), {.threads = job.threads});
+        denoiseSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+      const int x1 = std::min(w.x1, s.width), y1 = std::min(w.y1, s.height);
+      if (!layers.empty())
+        writeLayeredExr(layeredImage(image, f, layers, w.x0, w.y0, x1, y1), output);
+      else
+        writeRenderedImage(windowed ? image.cropped(w.x0, w.y0, x1, y1) : std::move(image), output,
+                           aov);
     };
     auto writeResult = [&] {
       if (part)
-        writePart(output, {s.width, s.height, s.spp, scenePrint, aov ? int(*aov) + 1 : 0, *part},
+        writePart(output,
+                  {s.width, s.height, s.spp, scenePrint, aov ? int(*aov) + 1 : 0, *part, job.layers,
+                   job.noiseThreshold, job.minSpp},
                   film);
       else
-        writeOutput(film.resolve());
+        write(film, true);
     };
-    Autosave autosave(o, checkpointPath, print, writeOutput);
+    Autosave autosave(o, checkpointPath, print, [&](const Film& f) { write(f, false); });
     job.afterPass = [&](const Film& f) { autosave.afterPass(f); };
 
     RenderProgress progress;
@@ -304,10 +352,16 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     writeResult();
     if (!o.statsFile.empty()) {
       nlohmann::json stats = statsJson(result, job, seconds, meanSpp);
+      stats["samples_per_pixel"] = samplesJson(film, job);
+      if (job.noiseThreshold > 0)
+        stats["adaptive"] = {{"noise_threshold", job.noiseThreshold}, {"min_spp", job.minSpp}};
+      if (o.denoise) stats["denoise_s"] = denoiseSeconds;
       if (!distributed.is_null()) stats["distributed"] = distributed;
       writeTextAtomically(o.statsFile, stats.dump(2) + "\n");
     }
     report(o, result, job, output, seconds, meanSpp, s.rayTreeBudget);
+    if (o.denoise && !o.quiet && !part)
+      std::fprintf(stderr, "kousen: denoised in %.3f s\n", denoiseSeconds);
     const int signal = interrupts.signal() ? interrupts.signal() : rankSignal;
     if (signal) {
       if (!interrupts.signal())

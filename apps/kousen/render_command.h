@@ -25,6 +25,10 @@ struct RenderOptions {
   bool quiet = false;
   std::string part;    // "I/N": render the I-th of N parts into a .kpart (kousen merge)
   std::string pixels;  // "X0,Y0,X1,Y1": render and write only this window (rows from the top)
+  std::vector<std::string> layers;  // Layer names: written beside the image into one EXR
+  float noiseThreshold = 0;         // > 0: adaptive sampling, --spp the cap
+  int minSpp = 16;                  // adaptive sampling's first pass
+  bool denoise = false;
 };
 
 class MpiWorld;

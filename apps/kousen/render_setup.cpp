@@ -55,7 +55,22 @@ void checkOutput(const RenderOptions& o, const std::filesystem::path& output,
     throw InputError("--pixels with --part: render the window, or the parts of the whole image");
   if (part && o.previewEvery > 0)
     throw InputError("--preview-every with --part: a part is no image to preview (merge it)");
+  if (part && o.denoise)
+    throw InputError(
+        "--denoise with --part: denoise the merged image (kousen merge to .exr, then kousen "
+        "denoise)");
   if (!part) imageFormatFor(output);  // an unknown extension is refused here
+  if (!part && !o.layers.empty() && imageFormatFor(output) != ImageFormat::kExr)
+    throw InputError(
+        fmt::format("{}: --layers are written into one multi-layer EXR file: name the output .exr",
+                    output.string()));
+  if (!o.aov.empty() && (!o.layers.empty() || o.denoise || o.noiseThreshold > 0))
+    throw InputError(fmt::format("--aov {} renders data, not colour: it takes no {}", o.aov,
+                                 !o.layers.empty() ? "--layers (they hold the AOVs already)"
+                                 : o.denoise       ? "--denoise"
+                                                   : "--noise-threshold"));
+  if (o.spp && o.noiseThreshold > 0 && o.minSpp > *o.spp)
+    throw InputError(fmt::format("--min-spp {} is more than --spp {}, the cap", o.minSpp, *o.spp));
 }
 
 Limits renderLimits(const RenderOptions& o) {
@@ -106,11 +121,14 @@ Scene loadForRender(const RenderOptions& o, const Limits& limits, bool warn) {
   return scene;
 }
 
-void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget) {
-  // The film (sums and counts) and two images (resolved, and its 8-bit copy).
+void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget, unsigned layers) {
+  // The film (sums, counts and its other layers) and two images (resolved, and its 8-bit copy);
+  // a denoised or multi-layer output about ten more images' worth.
   const RenderSettings& s = scene.settings;
   const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
-  const uint64_t filmBytes = pixels * (sizeof(Rgb) + sizeof(uint32_t) + 2 * sizeof(Rgb));
+  const uint64_t filmBytes = pixels * (sizeof(Rgb) + sizeof(uint32_t) + 2 * sizeof(Rgb) +
+                                       sizeof(float) * uint64_t(Film::extraStride(layers)) +
+                                       (layers ? 10 * sizeof(Rgb) : 0));
   if (filmBytes + scene.geometryBytesEstimate > budget)
     throw InputError(fmt::format(
         "{}: a {}x{} render needs about {} MiB for its images and {} MiB for the geometry, more "

@@ -25,7 +25,8 @@ std::optional<TileSet> partOf(const RenderOptions& o);
 void applyWindow(const RenderOptions& o, int width, int height, TileSet& tiles);
 
 // The output's format is known, and fits: a .kpart for a part, an image otherwise; options a
-// part cannot honour (--time, --preview-every) are refused.
+// part cannot honour (--time, --preview-every, --denoise) are refused, and so are --layers
+// outside an EXR and an AOV render with layers, denoising or adaptive sampling.
 void checkOutput(const RenderOptions& o, const std::filesystem::path& output,
                  const std::optional<TileSet>& part);
 
@@ -39,7 +40,8 @@ Limits renderLimits(const RenderOptions& o);
 // other ranks of an MPI render: rank 0 prints them).
 Scene loadForRender(const RenderOptions& o, const Limits& limits, bool warn = true);
 
-// Refuses (InputError) a render whose film, images and geometry would pass the memory limit.
-void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget);
+// Refuses (InputError) a render whose film (with `layers`, FilmLayers), images and geometry would
+// pass the memory limit.
+void checkMemory(const RenderOptions& o, const Scene& scene, uint64_t budget, unsigned layers);
 
 }  // namespace kousen

@@ -53,6 +53,30 @@ def test_the_image_is_the_clis_bit_for_bit(tmp_path, path):
     assert np.array_equal(kousen.load(scene(path), **SMALL).render(spp=2, aov="albedo"), albedo)
 
 
+def test_layers_adaptive_sampling_and_the_denoiser_are_the_clis(tmp_path):
+    s = kousen.load(scene("cornell-box-path.json"), **SMALL)
+    out = s.render(spp=16, threads=2, layers=["albedo", "normal", "depth", "variance", "samples"])
+    assert set(out) == {"colour", "albedo", "normal", "depth", "variance", "samples"}
+    assert out["colour"].shape == out["normal"].shape == (24, 32, 3)
+    assert out["depth"].shape == out["samples"].shape == (24, 32)
+    assert (out["samples"] == 16).all() and (out["depth"] > 0).any()
+    np.testing.assert_array_equal(out["albedo"], s.render(spp=16, aov="albedo"))
+    np.testing.assert_array_equal(out["colour"], s.render(spp=16))
+    args = ["--width", "32", "--height", "24", "--spp", "16"]
+    denoised = s.render(spp=16, denoise=True)
+    np.testing.assert_array_equal(denoised, cli_image(tmp_path, "cornell-box-path.json", *args,
+                                                      "--denoise"))
+    adaptive = s.render(spp=64, noise_threshold=0.05, min_spp=8, layers=["samples"])
+    assert adaptive["samples"].min() == 8 and adaptive["samples"].max() == 64
+    np.testing.assert_array_equal(adaptive["colour"], cli_image(
+        tmp_path, "cornell-box-path.json", "--width", "32", "--height", "24", "--spp", "64",
+        "--noise-threshold", "0.05", "--min-spp", "8"))
+    with pytest.raises(ValueError, match="did you mean 'albedo'"):
+        s.render(spp=2, layers=["albedoo"])
+    with pytest.raises(ValueError, match="noise_threshold"):
+        s.render(spp=2, noise_threshold=2)
+
+
 def test_params_set_values_and_mitsuba_parameters():
     narrow = kousen.load(scene("lecture/08-ray-tree.json"), **SMALL, **{"camera.fov": 20})
     wide = kousen.load(scene("lecture/08-ray-tree.json"), **SMALL, **{"camera.fov": 70})
