@@ -29,7 +29,10 @@ seed() {  # target -> seed corpus folder
     image) printf '\x02PF\n2 1\n-1.0\n' > "$dir/a.pfm"; head -c 24 /dev/zero >> "$dir/a.pfm"
            { printf '\x00'; cat docs/images/01-hitmask.png; } > "$dir/b.png"
            printf '\x03#?RADIANCE\n\n-Y 1 +X 8\n\x02\x02\x00\x08\x88\x40\x88\x40\x88\x40\x88\x80' > "$dir/c.hdr"
-           { printf '\x04'; cat tests/bad-inputs/image/truncated.jpg; } > "$dir/d.jpg" ;;
+           { printf '\x04'; cat tests/bad-inputs/image/truncated.jpg; } > "$dir/d.jpg"
+           ./build-fuzz/kousen render scenes/cornell-box-path.json --width 8 --height 8 --spp 2 -q \
+             --layers albedo,normal,depth,variance -o "$dir/layers.exr"
+           { printf '\x05'; cat "$dir/layers.exr"; } > "$dir/e.exr"; rm "$dir/layers.exr" ;;
   esac
   echo "$dir"
 }

@@ -115,27 +115,41 @@ TEST(Film, MultiLayerExrHoldsTheNamedChannelsExactly) {
             film.features(size_t(6) * 32 + 11).depth);
 }
 
+// Pixels whose whole neighbourhood is exactly black stop at the first pass; the sphere's pixels
+// sample on; and so do black pixels beside the sphere's edge, which their neighbours see.
 TEST(Adaptive, AFlatImageStopsAtTheFirstPassAndANoisyRegionSamplesOn) {
   const Scene scene = test::sceneFromJson(kLitSphere);
   RenderJob job = jobOf(scene, kStatistics);
   job.spp = 256, job.noiseThreshold = 0.05f, job.minSpp = 16;
   const Film film = renderFilm(scene, PathIntegrator(scene), job);
-  int black = 0, more = 0, sphere = 0;
+  auto black = [&](int x, int y) {  // the background: every sample exactly black
+    return x < 0 || y < 0 || x >= job.width || y >= job.height ||
+           film.sum[size_t(y) * job.width + x] == Rgb{0.0f};
+  };
+  int flat = 0, edge = 0, more = 0, sphere = 0;
   for (int y = 0; y < job.height; ++y)
     for (int x = 0; x < job.width; ++x) {
       const size_t i = size_t(y) * job.width + x;
       ASSERT_GE(film.samples[i], 16u);
       ASSERT_LE(film.samples[i], 256u);
       ASSERT_EQ(film.samples[i] % 16, 0u);  // pixels stop only at multiples of the first pass
-      if (film.sum[i] == Rgb{0.0f}) {       // the background: every sample exactly black
-        EXPECT_EQ(film.samples[i], 16u);
-        ++black;
+      if (black(x, y)) {
+        bool allBlack = true;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) allBlack &= black(x + dx, y + dy);
+        if (allBlack) {
+          EXPECT_EQ(film.samples[i], 16u) << x << ", " << y;
+          ++flat;
+        } else {
+          edge += film.samples[i] > 16;
+        }
       } else if (std::hypot(x - 15.5, y - 11.5) < 5) {  // well inside the sphere's disc
         ++sphere;
         more += film.samples[i] > 16;
       }
     }
-  EXPECT_GT(black, 200);
+  EXPECT_GT(flat, 200);
+  EXPECT_GT(edge, 0);
   EXPECT_GT(sphere, 40);
   EXPECT_GT(more, sphere / 2);
 }
@@ -155,6 +169,7 @@ TEST(Adaptive, TheImageIsTheSameOnAnyThreadCountAndThroughAResume) {
   // continued: the same film, sample counts and all.
   const Camera camera = scene.camera.make(job.width, job.height);
   Film partial(job.width, job.height, job.layers);
+  renderTiles(camera, path, job, partial, tilesOf(job), 8);  // the first pass, then on
   renderTiles(camera, path, job, partial, tilesOf(job), 20);
   const auto file = test::tempDir("film") / "adaptive.ckpt";
   writeCheckpoint(file, partial, 42);

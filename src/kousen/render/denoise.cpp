@@ -26,7 +26,8 @@ constexpr int kBand = 8, kColumns = 128;
 // e^−d for d ≥ 0 to about 1e-5, by 2^x from its integer part and a polynomial (a call to exp per
 // neighbour was most of the filter's time; this one vectorises).
 inline float expNegative(float d) {
-  const float t = std::min(d, 80.0f) * 1.44269504f;  // e^−d = 2^−t = 2^−whole · 2^−f
+  // e^−d = 2^−t = 2^−whole · 2^−f; NaN (from a file's NaN) as far as can be.
+  const float t = (d < 80.0f ? d : 80.0f) * 1.44269504f;
   const int whole = int(t);
   const float f = -(t - float(whole));
   const float p = 1 + f * (0.69314718f + f * (0.24022651f + f * (0.05550411f + f * 0.00961813f)));

@@ -1,6 +1,7 @@
 #include "kousen/render/film.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace kousen {
 
@@ -9,7 +10,7 @@ void Film::add(size_t pixel, const Rgb& value, const Features& features, float w
   float* e = extraOf(pixel);
   if (layers & kStatistics) {
     e[0] += value.r * value.r, e[1] += value.g * value.g, e[2] += value.b * value.b;
-    e += 3;
+    e += 4;
   }
   if (layers & kFeatures) {
     const Rgb a = features.albedo * weight;
@@ -43,10 +44,17 @@ Rgb Film::varianceOfMean(size_t pixel) const {
   return {variance(e[0], mean.r), variance(e[1], mean.g), variance(e[2], mean.b)};
 }
 
+float Film::relativeError(size_t pixel) const {
+  const uint32_t n = samples[pixel];
+  if (!n) return kInfinity;
+  const float deviation = std::sqrt(maxComponent(varianceOfMean(pixel)));
+  return deviation / std::max(maxComponent(sum[pixel]) / float(n), 0.01f);
+}
+
 Features Film::features(size_t pixel) const {
   const uint32_t n = samples[pixel];
   if (!n) return {};
-  const float* e = extraOf(pixel) + (layers & kStatistics ? 3 : 0);
+  const float* e = extraOf(pixel) + (layers & kStatistics ? 4 : 0);
   const float s = 1.0f / float(n);
   return {Rgb{e[0], e[1], e[2]} * s, Vec3{e[3], e[4], e[5]} * s, e[6] * s};
 }

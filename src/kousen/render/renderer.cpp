@@ -36,12 +36,16 @@ std::vector<int> tilesOf(const RenderJob& job) {
   return tiles;
 }
 
-bool pixelConverged(const Film& film, size_t pixel, float threshold) {
-  const uint32_t n = film.samples[pixel];
-  if (n < 2) return false;
-  const Rgb variance = film.varianceOfMean(pixel), mean = film.sum[pixel] / float(n);
-  const float deviation = std::sqrt(maxComponent(variance));
-  return deviation < threshold * std::max(maxComponent(mean), 0.01f);
+bool pixelConverged(const Film& film, const PixelRect& tile, int x, int y, float threshold,
+                    uint32_t minSpp) {
+  const size_t i = size_t(y) * size_t(film.width) + size_t(x);
+  if (!(film.relativeError(i) < threshold)) return false;
+  const float scale = std::sqrt(float(minSpp) / float(film.samples[i]));
+  for (int ny = std::max(y - 1, tile.y0); ny <= std::min(y + 1, tile.y1 - 1); ++ny)
+    for (int nx = std::max(x - 1, tile.x0); nx <= std::min(x + 1, tile.x1 - 1); ++nx)
+      if (!(film.firstPassError(size_t(ny) * size_t(film.width) + size_t(nx)) * scale < threshold))
+        return false;
+  return true;
 }
 
 RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
@@ -63,10 +67,12 @@ RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const 
       for (int x = r.x0; x < r.x1; ++x) {
         const size_t i = size_t(y) * size_t(job.width) + size_t(x);
         const uint64_t pixelSeed = hashCombine(hashCombine(job.seed, uint64_t(y)), uint64_t(x));
-        // From the pixel's own count: a resumed film may be ragged.
-        for (; film.samples[i] < end && !cancelled(); ++film.samples[i], ++added) {
+        // From the pixel's own count: a resumed film may be ragged. Adaptively, a pixel below
+        // the first pass stops there: its neighbours' first errors are read only in later calls.
+        const uint32_t stop = adaptive && film.samples[i] < minSpp ? std::min(end, minSpp) : end;
+        for (; film.samples[i] < stop && !cancelled(); ++added) {
           if (adaptive && film.samples[i] % minSpp == 0 && film.samples[i] &&
-              pixelConverged(film, i, job.noiseThreshold))
+              pixelConverged(film, r, x, y, job.noiseThreshold, minSpp))
             break;
           // The position in the pixel, the lens (if any), then the integrator. Sobol points are
           // stratified in every 2^a × 2^b grid: an edge parallel to the image axes (the
@@ -86,6 +92,8 @@ RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const 
           const bool finite = isFinite(value);
           if (!finite) ++counts.nonFiniteSamples;
           film.add(i, finite ? value : Rgb{0.0f}, features, f.weight);
+          if (++film.samples[i] == minSpp && adaptive)
+            film.firstPassError(i) = film.relativeError(i);
         }
       }
     if (progress) progress->samplesDone += added;
@@ -102,20 +110,30 @@ RayCounts renderPasses(const RenderJob& job, Film& film, RenderProgress* progres
                        const PassFunction& pass) {
   auto cancelled = [&] { return job.cancel && job.cancel->load(std::memory_order_relaxed); };
   uint32_t first = uint32_t(job.spp);
+  uint64_t pixels = 0;
   for (int y = 0; y < job.height; ++y)
     for (int x = 0; x < job.width; ++x)
-      if (job.tiles.hasPixel(x, y, job.width))
+      if (job.tiles.hasPixel(x, y, job.width)) {
         first = std::min(first, film.samples[size_t(y) * size_t(job.width) + size_t(x)]);
+        ++pixels;
+      }
   if (progress) progress->samplesDone = film.totalSamples();
 
   RayCounts total;
   uint32_t step = 1;
   const auto renderStart = std::chrono::steady_clock::now();
+  // Adaptive sampling's first pass ends at its count, for every pixel, before any pixel goes on.
+  const uint32_t firstPass = job.noiseThreshold > 0 ? uint32_t(std::max(1, job.minSpp)) : 0;
   for (uint32_t s = first; s < uint32_t(job.spp) && !cancelled();) {
-    const uint32_t end = std::min(uint32_t(job.spp), s + step);
+    uint32_t end = std::min(uint32_t(job.spp), s + step);
+    if (s < firstPass) end = std::min(end, firstPass);
     const auto passStart = std::chrono::steady_clock::now();
     const PassResult done = pass(end);
     total += done.rays;
+    // Pixels that adaptive sampling stopped are done with the pass too: the progress shown
+    // counts their samples as taken, and so still ends at pixels × spp.
+    if (progress && job.noiseThreshold > 0 && !cancelled())
+      progress->samplesDone = std::max(progress->samplesDone.load(), pixels * end);
     if (job.afterPass) job.afterPass(film);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - passStart).count();

@@ -55,14 +55,9 @@ struct RenderJob {
   int minSpp = 16;
 };
 
-// Whether pixel `pixel` of `film` (with kStatistics) may stop at the samples it has: the
-// standard deviation of its mean, in its noisiest channel, relative to its brightest channel's
-// mean (or to 0.01, for dark pixels), is below `threshold`. Asked only when the count is a
-// multiple of minSpp (see renderTiles), so the answer is a function of the pixel's own samples:
-// the same on any thread count, and again after a resume.
-bool pixelConverged(const Film& film, size_t pixel, float threshold);
-
-// Shared with a reporter thread: how many samples are finished.
+// Shared with a reporter thread: how many samples are finished (with adaptive sampling, after
+// each pass also those its stopped pixels did not need, so that the count still ends at
+// pixels × spp).
 struct RenderProgress {
   std::atomic<uint64_t> samplesDone{0};
 };
@@ -77,13 +72,27 @@ PixelRect tileRect(const RenderJob& job, int tile);
 // The tiles of `job` that hold pixels it takes, in row-major order.
 std::vector<int> tilesOf(const RenderJob& job);
 
+// Whether pixel (x, y) of `film` (with kStatistics), in `tile` (tileRect), may stop at the n
+// samples it has: its relative error (Film::relativeError) is below `threshold`, and so is that
+// of each pixel of its 3 × 3 neighbourhood within the tile after the first pass, scaled by
+// √(minSpp / n) to this pixel's count. The neighbours guard against a pixel whose first samples
+// happened to agree: the edge of a light 99 % covered, whose 16 samples all fell inside, has a
+// neighbour that saw both sides. Every pixel of the tile has its first pass when this is asked
+// (renderTiles), and the neighbourhood stays within the tile, which is rendered, dealt to ranks
+// and split into parts whole: the answer is the same on any thread count, rank count or part,
+// and after a resume.
+bool pixelConverged(const Film& film, const PixelRect& tile, int x, int y, float threshold,
+                    uint32_t minSpp);
+
 // Adds samples to the pixels of each of `tiles` until each pixel has `end` (or the job is
 // cancelled), the tiles in parallel on job.threads workers. Sample s of a pixel is placed by
 // its Sampler (pixel seed, s) and added to the pixel's sum in index order, so a pixel's value
 // depends only on the job, the scene and how many samples it has, not on which thread, pass or
-// process took them. With job.noiseThreshold, a pixel stops early at the first multiple of
-// job.minSpp where pixelConverged says so (an interrupted or resumed pixel asks again at its
-// next multiple: the same answers as a render that ran through).
+// process took them. With job.noiseThreshold, no pixel goes past job.minSpp in a call that
+// found it below (its neighbours must all have their first pass before any is asked), and a
+// pixel stops early at the first multiple of job.minSpp where pixelConverged says so (an
+// interrupted or resumed pixel asks again at its next multiple: the same answers as a render
+// that ran through).
 RayCounts renderTiles(const Camera& camera, const Integrator& integrator, const RenderJob& job,
                       Film& film, std::span<const int> tiles, uint32_t end,
                       RenderProgress* progress = nullptr);
