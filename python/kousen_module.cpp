@@ -431,6 +431,19 @@ PYBIND11_MODULE(kousen, m) {
       "read_image", [](const std::string& path) { return toArray(readImage(path)); },
       py::arg("path"));
   m.def(
+      "read_layers",
+      [](const std::string& path) {
+        const LayeredImage image = readLayeredExr(path);
+        py::dict out;
+        for (const auto& [name, values] : image.channels) {
+          py::array_t<float> a({image.height, image.width});
+          std::copy(values.begin(), values.end(), a.mutable_data());
+          out[name.c_str()] = a;
+        }
+        return out;
+      },
+      py::arg("path"), "Every channel of an EXR file by name, as float32 arrays (height, width)");
+  m.def(
       "compare",
       [](const py::array& a, const py::array& b) {
         const Image x = fromArray(a, "compare"), y = fromArray(b, "compare");

@@ -66,6 +66,12 @@ def test_layers_adaptive_sampling_and_the_denoiser_are_the_clis(tmp_path):
     denoised = s.render(spp=16, denoise=True)
     np.testing.assert_array_equal(denoised, cli_image(tmp_path, "cornell-box-path.json", *args,
                                                       "--denoise"))
+    path = tmp_path / "layers.exr"
+    subprocess.run([BINARY, "render", scene("cornell-box-path.json"), "-q", "-o", str(path), *args,
+                    "--layers", "depth,samples"], check=True)
+    layers = kousen.read_layers(str(path))
+    assert set(layers) == {"R", "G", "B", "depth.Z", "samples"}
+    np.testing.assert_array_equal(layers["depth.Z"], out["depth"])
     adaptive = s.render(spp=64, noise_threshold=0.05, min_spp=8, layers=["samples"])
     assert adaptive["samples"].min() == 8 and adaptive["samples"].max() == 64
     np.testing.assert_array_equal(adaptive["colour"], cli_image(
