@@ -259,7 +259,8 @@ py::object renderScene(const Scene& sceneIn, std::optional<int> spp, std::option
   Image colour;
   {
     py::gil_scoped_release release;
-    colour = denoised ? denoise(denoiseInput(film), {.threads = job.threads}) : film.resolve();
+    colour = denoised ? denoise(denoiseInput(film, job.threads), {.threads = job.threads})
+                      : film.resolve();
   }
   if (layers.empty()) return toArray(colour);
   return layerArrays(colour, film, layers);

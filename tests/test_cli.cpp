@@ -495,13 +495,33 @@ TEST(Layers, MultiLayerExrDenoiseAndAdaptiveSamplingFromTheCommandLine) {
   refused("render " + scene + size + "--noise-threshold 0.1 --min-spp 32 -o " + layered.string(),
           "--min-spp 32 is more than --spp 16");
   refused("denoise " + plain.string() + " -o " + again.string(), "has no channel variance.R");
+  refused("render " + scene + size + "--noise-threshold nan -o " + layered.string(),
+          "--noise-threshold nan");
+  refused("render " + scene + size + "--min-spp 8 -o " + layered.string(),
+          "give --noise-threshold too");
 
-  // Adaptive sampling: the stats say how the samples spread; parts merge bit for bit.
+  // A denoised window is the window denoised alone: no black from the unrendered pixels around
+  // it bleeds into its border.
+  const fs::path full = temp("kousen-denoised-full.pfm"), window = temp("kousen-denoised-win.pfm");
+  ASSERT_EQ(kousen("render " + scene + size + "--denoise -o " + full.string()).status, 0);
+  ASSERT_EQ(kousen("render " + scene + size + "--denoise --pixels 8,8,40,32 -o " + window.string())
+                .status,
+            0);
+  const Image cropped = readImage(full).cropped(8, 8, 40, 32), alone = readImage(window);
+  ASSERT_EQ(alone.width, 32);
+  double sumCropped = 0, sumAlone = 0;
+  for (int y = 0; y < 24; ++y)
+    for (int x : {0, 31})
+      sumCropped += luminance(cropped.at(x, y)), sumAlone += luminance(alone.at(x, y));
+  EXPECT_NEAR(sumAlone, sumCropped, 0.1 * sumCropped);
+
+  // Adaptive sampling: the stats say how the samples spread; parts merge bit for bit, into the
+  // very layers one process writes.
   const std::string adaptive =
       " --width 40 --height 36 --spp 64 --threads 2 -q "
       "--noise-threshold 0.05 --min-spp 8 --layers samples,variance ";
-  const fs::path full = temp("kousen-adaptive.exr"), stats = temp("kousen-adaptive.json");
-  r = kousen("render " + scene + adaptive + "--stats " + stats.string() + " -o " + full.string());
+  const fs::path whole = temp("kousen-adaptive.exr"), stats = temp("kousen-adaptive.json");
+  r = kousen("render " + scene + adaptive + "--stats " + stats.string() + " -o " + whole.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json s = nlohmann::json::parse(readFile(stats));
   EXPECT_LT(s["mean_spp"].get<double>(), 64);
@@ -518,9 +538,12 @@ TEST(Layers, MultiLayerExrDenoiseAndAdaptiveSamplingFromTheCommandLine) {
   const fs::path merged = temp("kousen-adaptive-merged.exr");
   r = kousen("merge" + parts + " -o " + merged.string());
   ASSERT_EQ(r.status, 0) << r.err;
-  const LayeredImage a = readLayeredExr(full), b = readLayeredExr(merged);
+  const LayeredImage a = readLayeredExr(whole), b = readLayeredExr(merged);
+  ASSERT_EQ(a.channels.size(), 7u);
+  EXPECT_EQ(b.channels.size(), a.channels.size());
   for (const char* name : {"R", "G", "B", "samples", "variance.G"})
     EXPECT_TRUE(*a.find(name) == *b.find(name)) << name;
+  refused("merge" + parts + " -o " + temp("x.png").string(), "name the output .exr");
 }
 
 // --pixels renders a window alone (pbrt's pixel bounds): the same pixels, bit for bit, as that

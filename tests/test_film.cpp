@@ -10,6 +10,7 @@
 #include "kousen/render/checkpoint.h"
 #include "kousen/render/film.h"
 #include "kousen/render/film_layers.h"
+#include "kousen/render/part_file.h"
 #include "kousen/render/renderer.h"
 #include "kousen/util/error.h"
 #include "test_util.h"
@@ -181,6 +182,29 @@ TEST(Adaptive, TheImageIsTheSameOnAnyThreadCountAndThroughAResume) {
   uint64_t total = 0;
   for (uint32_t n : one.samples) total += n;
   EXPECT_LT(total, uint64_t(job.width) * job.height * 128 / 2);  // it did stop early
+}
+
+// A part stopped by a signal is written (its samples are not lost) but marked, and merge's reader
+// refuses it; its layers to write travel with it.
+TEST(Film, AnInterruptedPartIsRefusedAndTheLayersToWriteTravel) {
+  Film film(20, 18, kStatistics);
+  for (uint32_t& n : film.samples) n = 4;
+  PartHeader header{20,          18,
+                    4,           99,
+                    0,           TileSet{0, 1},
+                    kStatistics, 0.05f,
+                    2,           layerBits(std::vector<Layer>{Layer::kSamples, Layer::kVariance}),
+                    false};
+  const auto path = test::tempDir("film") / "stopped.kpart";
+  writePart(path, header, film);
+  EXPECT_FALSE(readPart(path).complete);
+  Film back(20, 18, kStatistics);
+  EXPECT_THROW(readPart(path, &back), InputError);
+  header.complete = true;
+  writePart(path, header, film);
+  const PartHeader read = readPart(path, &back);
+  EXPECT_EQ(layersOf(read.outputLayers), (std::vector<Layer>{Layer::kVariance, Layer::kSamples}));
+  EXPECT_TRUE(back.samples == film.samples);
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ namespace kousen {
 
 int runMerge(const MergeOptions& o) {
   return withExitStatus([&] {
-    imageFormatFor(o.output);  // refuse an unknown extension before reading the parts
+    const ImageFormat format = imageFormatFor(o.output);  // refused before reading the parts
     std::vector<PartHeader> headers;
     for (const std::string& p : o.parts) headers.push_back(readPart(p));
     const PartHeader& first = headers[0];
@@ -25,7 +25,8 @@ int runMerge(const MergeOptions& o) {
       if (h.fingerprint != first.fingerprint || h.width != first.width ||
           h.height != first.height || h.spp != first.spp || h.aov != first.aov ||
           h.tiles.parts != first.tiles.parts || h.layers != first.layers ||
-          h.noiseThreshold != first.noiseThreshold || h.minSpp != first.minSpp)
+          h.noiseThreshold != first.noiseThreshold || h.minSpp != first.minSpp ||
+          h.outputLayers != first.outputLayers)
         throw InputError(fmt::format(
             "{}: belongs to another render than {} (another scene, scene file contents, options "
             "or number of parts)",
@@ -45,12 +46,14 @@ int runMerge(const MergeOptions& o) {
                                    several ? "are" : "is"));
     Film film(first.width, first.height, first.layers);
     for (const std::string& p : o.parts) readPart(p, &film);
-    // Into an EXR go all the layers the parts gathered.
-    std::vector<Layer> layers;
-    if (first.layers & kFeatures) layers = {Layer::kAlbedo, Layer::kNormal, Layer::kDepth};
-    if (first.layers & kStatistics) layers.push_back(Layer::kVariance);
-    if (first.noiseThreshold > 0) layers.push_back(Layer::kSamples);
-    if (!layers.empty() && imageFormatFor(o.output) == ImageFormat::kExr)
+    // The layers the parts were asked for, as one process writes them.
+    const std::vector<Layer> layers = layersOf(first.outputLayers);
+    if (!layers.empty() && format != ImageFormat::kExr)
+      throw InputError(fmt::format(
+          "{}: the parts were rendered with --layers, which go into one multi-layer EXR file: "
+          "name the output .exr",
+          o.output));
+    if (!layers.empty())
       writeLayeredExr(layeredImage(film.resolve(), film, layers, 0, 0, film.width, film.height),
                       o.output);
     else

@@ -238,7 +238,7 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     job.tiles = part.value_or(TileSet{});
     applyWindow(o, s.width, s.height, job.tiles);
     job.noiseThreshold = o.noiseThreshold;
-    job.minSpp = o.noiseThreshold > 0 ? std::min(o.minSpp, s.spp) : 0;
+    job.minSpp = o.noiseThreshold > 0 ? std::min(o.minSpp.value_or(16), s.spp) : 0;
     job.layers = filmLayersFor(layers) | (o.noiseThreshold > 0 ? kStatistics : 0u) |
                  (o.denoise ? kStatistics | kFeatures : 0u);
     const TileSet& w = job.tiles;
@@ -282,24 +282,30 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     // Previews are written as they are; the final image denoised when asked.
     auto write = [&](const Film& f, bool final) {
       Image image = f.resolve();
-      if (final && o.denoise) {
+      const int x1 = std::min(w.x1, s.width), y1 = std::min(w.y1, s.height);
+      if (final && o.denoise) {  // the window alone: the pixels outside it are not rendered
         const auto start = std::chrono::steady_clock::now();
-        image = denoise(denoiseInput(f), {.threads = job.threads});
+        const Image clean =
+            denoise(denoiseInput(f, {w.x0, w.y0, x1, y1}, job.threads), {.threads = job.threads});
+        for (int y = w.y0; y < y1; ++y)
+          for (int x = w.x0; x < x1; ++x) image.at(x, y) = clean.at(x - w.x0, y - w.y0);
         denoiseSeconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       }
-      const int x1 = std::min(w.x1, s.width), y1 = std::min(w.y1, s.height);
       if (!layers.empty())
         writeLayeredExr(layeredImage(image, f, layers, w.x0, w.y0, x1, y1), output);
       else
         writeRenderedImage(windowed ? image.cropped(w.x0, w.y0, x1, y1) : std::move(image), output,
                            aov);
     };
+    int interruptedRank = -1, rankSignal = 0;  // another rank's signal that stopped the render
     auto writeResult = [&] {
       if (part)
         writePart(output,
                   {s.width, s.height, s.spp, scenePrint, aov ? int(*aov) + 1 : 0, *part, job.layers,
-                   job.noiseThreshold, job.minSpp},
+                   job.noiseThreshold, job.minSpp, layerBits(layers),
+                   // A part stopped by a signal, here or on another rank, is not one to merge.
+                   !interrupts.signal() && !rankSignal},
                   film);
       else
         write(film, true);
@@ -308,7 +314,6 @@ int runRender(const RenderOptions& options, const MpiWorld* world) {
     job.afterPass = [&](const Film& f) { autosave.afterPass(f); };
 
     RenderProgress progress;
-    int interruptedRank = -1, rankSignal = 0;  // another rank's signal that stopped the render
 #if KOUSEN_HAVE_MPI
     bool ranksLost = false;  // tiles at other ranks never came back
 #endif

@@ -27,7 +27,7 @@ struct RenderOptions {
   std::string pixels;  // "X0,Y0,X1,Y1": render and write only this window (rows from the top)
   std::vector<std::string> layers;  // Layer names: written beside the image into one EXR
   float noiseThreshold = 0;         // > 0: adaptive sampling, --spp the cap
-  int minSpp = 16;                  // adaptive sampling's first pass
+  std::optional<int> minSpp;        // adaptive sampling's first pass (16; at most the spp)
   bool denoise = false;
 };
 

@@ -69,8 +69,14 @@ void checkOutput(const RenderOptions& o, const std::filesystem::path& output,
                                  !o.layers.empty() ? "--layers (they hold the AOVs already)"
                                  : o.denoise       ? "--denoise"
                                                    : "--noise-threshold"));
-  if (o.spp && o.noiseThreshold > 0 && o.minSpp > *o.spp)
-    throw InputError(fmt::format("--min-spp {} is more than --spp {}, the cap", o.minSpp, *o.spp));
+  // CLI11's range check lets NaN through.
+  if (!(o.noiseThreshold >= 0 && o.noiseThreshold <= 1))
+    throw InputError(fmt::format("--noise-threshold {}: expected a number in [0, 1], e.g. 0.05",
+                                 o.noiseThreshold));
+  if (o.minSpp && !(o.noiseThreshold > 0))
+    throw InputError("--min-spp is adaptive sampling's first pass: give --noise-threshold too");
+  if (o.spp && o.minSpp && *o.minSpp > *o.spp)
+    throw InputError(fmt::format("--min-spp {} is more than --spp {}, the cap", *o.minSpp, *o.spp));
 }
 
 Limits renderLimits(const RenderOptions& o) {

@@ -20,7 +20,7 @@ constexpr int kFeatureCount = 7;                 // albedo r, g, b; normal x, y,
 constexpr int kX = kFeatureCount + 1;            // and the constant
 constexpr int kMatrix = kX * (kX + 1) / 2;       // the upper triangle of XᵀWX
 constexpr int kAccumulators = kMatrix + 3 * kX;  // and XᵀWy for r, g, b
-// A worker's tile: its weights to every neighbour (169 × 8 × 128 floats) stay in the cache.
+// A worker's tile: its weights to every neighbour (121 × 8 × 128 floats) stay in the cache.
 constexpr int kBand = 8, kColumns = 128;
 
 // e^−d for d ≥ 0 to about 1e-5, by 2^x from its integer part and a polynomial (a call to exp per
@@ -208,7 +208,8 @@ Image filter(const DenoiseInput& in, const DenoiseOptions& o) {
             const int xa = rowInside ? std::clamp(-ox - x0, 0, tw) : 0;
             const int xb = rowInside ? std::clamp(std::min(w, w - ox) - x0, xa, tw) : 0;
             for (int i = 0; i < xa; ++i) wt[i] = 0;
-            for (int i = xa; i < xb; ++i) wt[i] = expNegative(std::max(0.0f, wt[i] * norm));
+            // (A NaN distance stays NaN here, and expNegative takes it as far.)
+            for (int i = xa; i < xb; ++i) wt[i] = expNegative(std::max(wt[i] * norm, 0.0f));
             for (int i = xb; i < tw; ++i) wt[i] = 0;
           }
         }
@@ -255,21 +256,30 @@ Image filter(const DenoiseInput& in, const DenoiseOptions& o) {
 
 }  // namespace
 
-DenoiseInput denoiseInput(const Film& film) {
+DenoiseInput denoiseInput(const Film& film, const PixelRect& window, int threads) {
   if ((film.layers & (kStatistics | kFeatures)) != (kStatistics | kFeatures))
     throw std::logic_error("denoiseInput: the film lacks statistics or features");
-  const Image none(film.width, film.height);
-  DenoiseInput in{film.resolve(), none, none, none, std::vector<float>(film.sum.size())};
-  parallelFor(film.sum.size(), 4096, 0, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i != end; ++i) {
-      in.variance.pixels[i] = film.varianceOfMean(i);
-      const Features f = film.features(i);
-      in.albedo.pixels[i] = f.albedo;
-      in.normal.pixels[i] = {f.normal.x, f.normal.y, f.normal.z};
-      in.depth[i] = f.depth;
-    }
+  const int w = window.x1 - window.x0, h = window.y1 - window.y0;
+  const Image none(w, h);
+  DenoiseInput in{none, none, none, none, std::vector<float>(size_t(w) * size_t(h))};
+  parallelFor(size_t(h), 8, threads, [&](size_t begin, size_t end) {
+    for (size_t y = begin; y != end; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = (size_t(window.y0) + y) * size_t(film.width) + size_t(window.x0 + x);
+        const size_t o = y * size_t(w) + size_t(x);
+        in.colour.pixels[o] = film.samples[i] ? film.sum[i] / float(film.samples[i]) : Rgb{0.0f};
+        in.variance.pixels[o] = film.varianceOfMean(i);
+        const Features f = film.features(i);
+        in.albedo.pixels[o] = f.albedo;
+        in.normal.pixels[o] = {f.normal.x, f.normal.y, f.normal.z};
+        in.depth[o] = f.depth;
+      }
   });
   return in;
+}
+
+DenoiseInput denoiseInput(const Film& film, int threads) {
+  return denoiseInput(film, {0, 0, film.width, film.height}, threads);
 }
 
 DenoiseInput denoiseInput(const LayeredImage& image, const std::filesystem::path& path) {
@@ -281,6 +291,9 @@ DenoiseInput denoiseInput(const LayeredImage& image, const std::filesystem::path
                   {}};
   if (!depth) throw InputError(fmt::format("{}: has no channel depth.Z", path.string()));
   in.depth = *depth;
+  // A variance is never negative (nor NaN): a file's are taken as 0 then.
+  for (Rgb& v : in.variance.pixels)
+    for (int c = 0; c < 3; ++c) v[c] = v[c] > 0 ? v[c] : 0.0f;
   return in;
 }
 

@@ -9,6 +9,7 @@
 #include "kousen/image/image.h"
 #include "kousen/image/image_io.h"
 #include "kousen/render/film.h"
+#include "kousen/render/renderer.h"
 
 namespace kousen {
 
@@ -19,8 +20,11 @@ struct DenoiseInput {
   std::vector<float> depth;
 };
 
-// From a film that gathered kStatistics and kFeatures.
-DenoiseInput denoiseInput(const Film& film);
+// From a film that gathered kStatistics and kFeatures: the whole of it, or the window (of a
+// --pixels render: the pixels outside it, never rendered, would bleed into it), on `threads`
+// workers (0: all).
+DenoiseInput denoiseInput(const Film& film, int threads = 0);
+DenoiseInput denoiseInput(const Film& film, const PixelRect& window, int threads = 0);
 // From a multi-layer EXR with the variance, albedo, normal and depth layers; throws
 // InputError naming `path` and the first channel missing.
 DenoiseInput denoiseInput(const LayeredImage& image, const std::filesystem::path& path);

@@ -14,6 +14,19 @@ unsigned filmLayersFor(std::span<const Layer> layers) {
   return needs;
 }
 
+unsigned layerBits(std::span<const Layer> layers) {
+  unsigned bits = 0;
+  for (Layer l : layers) bits |= 1u << unsigned(l);
+  return bits;
+}
+
+std::vector<Layer> layersOf(unsigned bits) {
+  std::vector<Layer> layers;
+  for (const auto& [name, layer] : Names<Layer>::kAll)
+    if (bits & (1u << unsigned(layer))) layers.push_back(layer);
+  return layers;
+}
+
 LayeredImage layeredImage(const Image& beauty, const Film& film, std::span<const Layer> layers,
                           int x0, int y0, int x1, int y1) {
   LayeredImage out{x1 - x0, y1 - y0, {}};

@@ -30,6 +30,10 @@ struct Names<Layer> {
 // What a film must gather (FilmLayers) for these layers.
 unsigned filmLayersFor(std::span<const Layer> layers);
 
+// The layers as a bit set (bit k for Layer k: a part file keeps them), and back, in Layer order.
+unsigned layerBits(std::span<const Layer> layers);
+std::vector<Layer> layersOf(unsigned bits);
+
 // `beauty` as R, G, B and the layers of `film` (which gathered filmLayersFor(layers)), over the
 // window [x0, x1) × [y0, y1) of both.
 LayeredImage layeredImage(const Image& beauty, const Film& film, std::span<const Layer> layers,

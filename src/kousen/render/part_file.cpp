@@ -23,7 +23,8 @@ struct Header {
   int32_t aov, part, parts;
   uint64_t fingerprint;
   uint32_t layers, minSpp;
-  float noiseThreshold, reserved;
+  float noiseThreshold;
+  uint32_t outputLayers, complete, reserved;
 };
 
 // Calls f(pixel index) for the part's pixels, tile by tile in row-major tile order.
@@ -55,6 +56,8 @@ void writePart(const std::filesystem::path& path, const PartHeader& header, cons
              header.layers,
              uint32_t(header.minSpp),
              header.noiseThreshold,
+             header.outputLayers,
+             header.complete ? 1u : 0u,
              0};
     std::memcpy(h.magic, kMagic, 8);
     out.write(reinterpret_cast<const char*>(&h), sizeof h);
@@ -84,12 +87,16 @@ PartHeader readPart(const std::filesystem::path& path, Film* film) {
   constexpr uint32_t kMaxSide = 1 << 20;
   if (h.width == 0 || h.height == 0 || h.width > kMaxSide || h.height > kMaxSide || h.parts < 1 ||
       h.part < 0 || h.part >= h.parts || h.spp == 0 || h.layers > (kStatistics | kFeatures) ||
-      !(h.noiseThreshold >= 0) ||
-      (h.noiseThreshold > 0 && (h.minSpp == 0 || !(h.layers & kStatistics))))
+      !(h.noiseThreshold >= 0 && h.noiseThreshold <= 1) ||
+      (h.noiseThreshold > 0 && (h.minSpp == 0 || !(h.layers & kStatistics))) || h.complete > 1 ||
+      h.outputLayers >= 1u << 16)
     throw InputError(fmt::format("{}: damaged part (header)", path.string()));
-  PartHeader header{
-      int(h.width), int(h.height),    int(h.spp),   h.fingerprint, h.aov, TileSet{h.part, h.parts},
-      h.layers,     h.noiseThreshold, int(h.minSpp)};
+  PartHeader header{int(h.width),   int(h.height),
+                    int(h.spp),     h.fingerprint,
+                    h.aov,          TileSet{h.part, h.parts},
+                    h.layers,       h.noiseThreshold,
+                    int(h.minSpp),  h.outputLayers,
+                    h.complete == 1};
   const uint64_t pixels = header.tiles.pixels(header.width, header.height);
   const uint64_t perPixel =
       sizeof(Rgb) + sizeof(uint32_t) + sizeof(float) * uint64_t(Film::extraStride(h.layers));
@@ -111,7 +118,7 @@ PartHeader readPart(const std::filesystem::path& path, Film* film) {
                       : film->samples[i] != h.spp;
   });
   if (!in) throw InputError(fmt::format("{}: damaged part", path.string()));
-  if (unfinished)
+  if (unfinished || !header.complete)
     throw InputError(fmt::format(
         "{}: part {} of {} is unfinished (interrupted?): render it again, or resume its "
         "checkpoint",

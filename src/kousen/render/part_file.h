@@ -21,9 +21,11 @@ struct PartHeader {
   unsigned layers = 0;  // the film's (FilmLayers)
   float noiseThreshold = 0;
   int minSpp = 0;
+  unsigned outputLayers = 0;  // the layers to write (bit k: render/film_layers.h's Layer k)
+  bool complete = true;       // false: interrupted; merge refuses it
 };
 
-// Writes the part's pixels of `film` (every one of them finished), atomically.
+// Writes the part's pixels of `film`, atomically (an interrupted part too, marked incomplete).
 void writePart(const std::filesystem::path& path, const PartHeader& header, const Film& film);
 
 // Reads a part's header, checking the file's size against it, and with `film` (of the header's
