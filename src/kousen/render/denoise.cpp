@@ -1,5 +1,23 @@
 #include "kousen/render/denoise.h"
 
+// The vector-extension helpers below are internal to this file, so no call crosses an ABI
+// boundary; builds without AVX (the sanitizer builds) would otherwise warn that one might.
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wunknown-warning-option"
+#pragma clang diagnostic ignored "-Wpsabi"
+#elif defined(__GNUC__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
+// GCC keeps the fit's sums in registers only with these loops unrolled; Clang unrolls them by
+// itself (and warns where a bound depends on an outer index).
+#if defined(__GNUC__) && !defined(__clang__)
+#define KOUSEN_PRAGMA(text) _Pragma(#text)
+#define KOUSEN_UNROLL(n) KOUSEN_PRAGMA(GCC unroll n)
+#else
+#define KOUSEN_UNROLL(n)
+#endif
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -227,21 +245,20 @@ Image filter(const DenoiseInput& in, const DenoiseOptions& o) {
               // constant first).
               V8 xs[kX], wx[kX];
               wx[0] = wt;
-#pragma GCC unroll 16
+              KOUSEN_UNROLL(16)
               for (int k = 1; k < kX; ++k) {
                 xs[k] = load(x[k - 1].at(px + ox, y + oy)) - centre[k - 1];
                 wx[k] = wt * xs[k];
               }
               acc[0] += wt;
               int m = 1;
-#pragma GCC unroll 16
-              for (int a = 0; a < kX; ++a)
-#pragma GCC unroll 16
-                for (int b = std::max(a, 1); b < kX; ++b, ++m) acc[m] += wx[a] * xs[b];
-#pragma GCC unroll 4
+              KOUSEN_UNROLL(16)
+              for (int a = 0; a < kX; ++a) KOUSEN_UNROLL(16)
+              for (int b = std::max(a, 1); b < kX; ++b, ++m) acc[m] += wx[a] * xs[b];
+              KOUSEN_UNROLL(4)
               for (int c = 0; c < 3; ++c) {
                 const V8 value = load(g[c].at(px + ox, y + oy));
-#pragma GCC unroll 16
+                KOUSEN_UNROLL(16)
                 for (int a = 0; a < kX; ++a) acc[kMatrix + c * kX + a] += wx[a] * value;
               }
             }
