@@ -18,4 +18,4 @@ KOUSEN_BUILD_DIR=build-tsan ./scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo
 # Not the MPI tests: Open MPI's own locking is not TSan-clean (lock-order reports inside its
 # TCP transport).
 TSAN_OPTIONS=halt_on_error=1 \
-  ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" -R 'Render|Cli|RayBatch|ExampleScenes|Metaballs|BvhTree' -E '^Mpi\.'
+  ctest --test-dir build-tsan --output-on-failure -j "$(nproc)" -R 'Render|Cli|RayBatch|ExampleScenes|Metaballs|BvhTree|Adaptive|Denoise|Layers\.Multi' -E '^Mpi\.'
